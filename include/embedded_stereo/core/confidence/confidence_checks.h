@@ -1,0 +1,104 @@
+// The per-pixel confidence checks of thesis ch. 6 (one .cpp each in src/core/confidence/).
+// Scores are in [0, 1]; "distance" checks score 1 - distance / (threshold + 1).
+#pragma once
+
+#include "embedded_stereo/core/confidence/confidence_check.h"
+
+namespace embedded_stereo {
+
+// Minimum-SAD window thresholds (thesis 6.5.2): passes if cost_low <= best_cost / window^2
+// <= cost_high (grey levels per window pixel). Score: (high - m) / (high - low) with
+// m = best_cost / window^2 (1 if high == low) - a larger residual SAD is less trusted.
+class CostThresholdCheck : public ConfidenceCheck {
+ public:
+  CostThresholdCheck(double cost_low, double cost_high) : low_(cost_low), high_(cost_high) {}
+  const char* name() const override { return "cost_threshold"; }
+  Status checkEvidence(const MatchingEvidence& evidence) const override;
+  int evaluateRow(const MatchingEvidence& evidence, int y, const uint8_t* matched, uint8_t* keep,
+                  float* score) const override;
+
+ private:
+  double low_, high_;
+};
+
+// Texture: passes if the left window's grey-level variance >= threshold^2 (threshold a
+// standard deviation in grey levels; NaN variance fails). Score v / (v + threshold^2), 1 if
+// the threshold is 0.
+class TextureCheck : public ConfidenceCheck {
+ public:
+  explicit TextureCheck(double min_standard_deviation) : threshold_(min_standard_deviation) {}
+  const char* name() const override { return "texture"; }
+  void addRequest(EvidenceRequest* request) const override { request->texture = true; }
+  Status checkEvidence(const MatchingEvidence& evidence) const override;
+  int evaluateRow(const MatchingEvidence& evidence, int y, const uint8_t* matched, uint8_t* keep,
+                  float* score) const override;
+
+ private:
+  double threshold_;
+};
+
+// Uniqueness: passes if second_cost >= best_cost * (1 + ratio); no second candidate
+// (second_cost == kMaxCost) passes with score 1. Score 1 - best_cost / second_cost (the
+// relative cost gap; 0 if both are 0).
+class UniquenessCheck : public ConfidenceCheck {
+ public:
+  explicit UniquenessCheck(double ratio) : ratio_(ratio) {}
+  const char* name() const override { return "uniqueness"; }
+  Status checkEvidence(const MatchingEvidence& evidence) const override;
+  int evaluateRow(const MatchingEvidence& evidence, int y, const uint8_t* matched, uint8_t* keep,
+                  float* score) const override;
+
+ private:
+  double ratio_;
+};
+
+// Second-best match distance (thesis 6.5.1): passes if |second_disparity - best_disparity|
+// <= max_distance; no second candidate passes with score 1.
+class SecondBestCheck : public ConfidenceCheck {
+ public:
+  explicit SecondBestCheck(int max_distance) : max_distance_(max_distance) {}
+  const char* name() const override { return "second_best"; }
+  Status checkEvidence(const MatchingEvidence& evidence) const override;
+  int evaluateRow(const MatchingEvidence& evidence, int y, const uint8_t* matched, uint8_t* keep,
+                  float* score) const override;
+
+ private:
+  int max_distance_;
+};
+
+// Multi-window distance (thesis 6.4.1): passes if |small_window_disparity - best_disparity|
+// <= max_diff; an invalid small-window disparity fails.
+class MultiWindowCheck : public ConfidenceCheck {
+ public:
+  explicit MultiWindowCheck(int max_diff) : max_diff_(max_diff) {}
+  const char* name() const override { return "multi_window"; }
+  void addRequest(EvidenceRequest* request) const override { request->small_window = true; }
+  Status checkEvidence(const MatchingEvidence& evidence) const override;
+  int evaluateRow(const MatchingEvidence& evidence, int y, const uint8_t* matched, uint8_t* keep,
+                  float* score) const override;
+
+ private:
+  int max_diff_;
+};
+
+// Left-right correspondence (thesis 6.4.2): offset = right_disparity[y][x - d] - d with d the
+// integer best disparity; passes if |offset| <= max_diff. x - d outside the image or an
+// invalid right disparity fails (offset invalid). Optionally writes the offset of every
+// pixel (CV_16SC1 pixels, kInvalidDisparity16 where unmatched or not computable) into a plane
+// set with setOffsetPlane() (must have the evidence's size; the caller sizes it).
+class LeftRightCheck : public ConfidenceCheck {
+ public:
+  explicit LeftRightCheck(int max_diff) : max_diff_(max_diff) {}
+  const char* name() const override { return "left_right"; }
+  Status checkEvidence(const MatchingEvidence& evidence) const override;
+  int evaluateRow(const MatchingEvidence& evidence, int y, const uint8_t* matched, uint8_t* keep,
+                  float* score) const override;
+  // Where to write offsets (nullptr: nowhere). Not owned.
+  void setOffsetPlane(cv::Mat* offset) { offset_ = offset; }
+
+ private:
+  int max_diff_;
+  cv::Mat* offset_ = nullptr;
+};
+
+}  // namespace embedded_stereo

@@ -1,0 +1,45 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>embedded_stereo</name>
+  <version>0.1.0</version>
+  <description>
+    Stereo depth for robots: rectification, SAD block matching on the CPU (and later an FPGA),
+    confidence filtering, disparity, REP 118 depth images and PointCloud2. Topic-compatible
+    with stereo_image_proc.
+  </description>
+  <maintainer email="maintainers@embedded-stereo.org">embedded_stereo maintainers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>sensor_msgs</depend>
+  <depend>stereo_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>image_transport</depend>
+  <depend>cv_bridge</depend>
+  <depend>image_geometry</depend>
+  <depend>message_filters</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>rosbag</depend>
+  <depend>libopencv-dev</depend>
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <exec_depend>rostopic</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <embedded_stereo plugin="${prefix}/backend_plugins.xml"/>
+  </export>
+</package>

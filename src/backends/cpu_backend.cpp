@@ -1,0 +1,34 @@
+#include "embedded_stereo/backends/cpu_backend.h"
+
+#include "embedded_stereo/core/prefilter.h"
+
+namespace embedded_stereo {
+
+BackendCapabilities CpuBackend::capabilities() const {
+  BackendCapabilities c;
+  c.name = "cpu";
+  return c;
+}
+
+Status CpuBackend::onConfigure(const MatcherOptions& options, const EvidenceRequest& request) {
+  Status s = matcher_.setOptions(options);
+  // Texture describes the scene, not the prefilter: compute() takes it from the unfiltered image.
+  EvidenceRequest matcher_request = request;
+  matcher_request.texture = false;
+  if (s.ok()) matcher_.setRequest(matcher_request);
+  return s;
+}
+
+Status CpuBackend::compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
+                           MatchingEvidence* evidence) {
+  Status s = checkMatchingInput(left_grey, right_grey, options().window_size);
+  if (!s.ok()) return s;
+  applyPrefilter(left_grey, options().prefilter, options().prefilter_cap, &left_filtered_);
+  applyPrefilter(right_grey, options().prefilter, options().prefilter_cap, &right_filtered_);
+  s = matcher_.compute(left_filtered_, right_filtered_, evidence);
+  if (!s.ok()) return s;
+  if (request().texture) computeWindowVariance(left_grey, options().window_size, &evidence->texture);
+  return Status::Ok();
+}
+
+}  // namespace embedded_stereo

@@ -1,0 +1,52 @@
+#include "embedded_stereo/backends/stereo_backend.h"
+
+#include <algorithm>
+
+namespace embedded_stereo {
+
+Status checkCapabilities(const MatcherOptions& o, const EvidenceRequest& request,
+                         const BackendCapabilities& c) {
+  const std::string who = "backend '" + c.name + "'";
+  if (o.window_size < c.min_window_size || o.window_size > c.max_window_size) {
+    return Status::Error(who + " supports windows " + std::to_string(c.min_window_size) + ".." +
+                         std::to_string(c.max_window_size) + ", not " + std::to_string(o.window_size));
+  }
+  if (o.min_disparity < c.min_min_disparity) {
+    return Status::Error(who + " needs min_disparity >= " + std::to_string(c.min_min_disparity));
+  }
+  if (maxDisparity(o) > c.max_disparity) {
+    return Status::Error(who + " searches disparities up to " + std::to_string(c.max_disparity));
+  }
+  if (o.disparity_range > c.max_disparity_range) {
+    return Status::Error(who + " searches at most " + std::to_string(c.max_disparity_range) +
+                         " disparities");
+  }
+  if (std::find(c.prefilters.begin(), c.prefilters.end(), o.prefilter) == c.prefilters.end()) {
+    return Status::Error(who + " has no prefilter '" + toString(o.prefilter) + "'");
+  }
+  if (std::find(c.subpixel.begin(), c.subpixel.end(), o.subpixel) == c.subpixel.end()) {
+    return Status::Error(who + " has no subpixel mode '" + toString(o.subpixel) + "'");
+  }
+  if (request.small_window && !c.small_window) {
+    return Status::Error(who + " cannot compute the small-window disparity");
+  }
+  if (request.texture && !c.texture) return Status::Error(who + " cannot compute texture");
+  return Status::Ok();
+}
+
+Status StereoBackend::configure(const MatcherOptions& options, const EvidenceRequest& request) {
+  Status s = validate(options);
+  if (!s.ok()) return s;
+  s = checkCapabilities(options, request, capabilities());
+  if (!s.ok()) return s;
+  if (request.small_window && options.window_size < 5) {
+    return Status::Error("the multi-window check needs window_size >= 5");
+  }
+  s = onConfigure(options, request);
+  if (!s.ok()) return s;
+  options_ = options;
+  request_ = request;
+  return Status::Ok();
+}
+
+}  // namespace embedded_stereo

@@ -1,0 +1,331 @@
+// SAD stripe kernel written once with OpenCV universal intrinsics; included by each
+// sad_kernel_<isa>.cpp inside its own namespace after <opencv2/core/hal/intrin.hpp>.
+//
+// Layout: lane j of a cost vector holds disparity d = max_disparity - j. With this reversed
+// order the right-image pixels x - d of consecutive lanes are consecutive in memory, and so are
+// the right-view cells x_r = x - d they vote for; both become plain vector loads and stores.
+//
+// Running sums (thesis eq. 5.2): column_sums[x][j] holds the SAD of one image column over the
+// window's rows and moves down one row by adding the entering row and subtracting the leaving
+// one; window_sums[j] moves right one column the same way. Arithmetic wraps modulo the lane
+// width; every true sum fits, so wrapped intermediates come out exact.
+//
+// (No include guard: included once per instruction set.)
+
+template <typename V>
+struct LaneOps;
+
+// Costs in uint16 lanes over 8-bit pixels: a pixel vector (v_uint8) holds two cost vectors.
+template <>
+struct LaneOps<cv::v_uint16> {
+  using Lane = uint16_t;
+  using Pixel = uint8_t;
+  using PixelVec = cv::v_uint8;
+  static constexpr Lane kMax = 0xFFFF;
+  static cv::v_uint16 all(int v) { return cv::vx_setall_u16(static_cast<Lane>(v)); }
+  static PixelVec allPixels(Pixel v) { return cv::vx_setall_u8(v); }
+  static cv::v_uint16 add(const cv::v_uint16& a, const cv::v_uint16& b) { return cv::v_add_wrap(a, b); }
+  static cv::v_uint16 sub(const cv::v_uint16& a, const cv::v_uint16& b) { return cv::v_sub_wrap(a, b); }
+  // Horizontal minimum; with SSE4.1 one phminposuw instead of a shuffle ladder.
+  static Lane reduceMin(const cv::v_uint16& v) {
+#if CV_SIMD256
+    const __m128i m = _mm_min_epu16(_mm256_castsi256_si128(v.val), _mm256_extracti128_si256(v.val, 1));
+    return static_cast<Lane>(_mm_cvtsi128_si32(_mm_minpos_epu16(m)));
+#elif CV_SSE4_1
+    return static_cast<Lane>(_mm_cvtsi128_si32(_mm_minpos_epu16(v.val)));
+#else
+    return cv::v_reduce_min(v);
+#endif
+  }
+};
+
+// Costs in uint32 lanes over 16-bit pixels (mono16, or 8-bit data widened for big windows).
+template <>
+struct LaneOps<cv::v_uint32> {
+  using Lane = uint32_t;
+  using Pixel = uint16_t;
+  using PixelVec = cv::v_uint16;
+  static constexpr Lane kMax = 0xFFFFFFFFu;
+  static cv::v_uint32 all(int v) { return cv::vx_setall_u32(static_cast<Lane>(v)); }
+  static PixelVec allPixels(Pixel v) { return cv::vx_setall_u16(v); }
+  static cv::v_uint32 add(const cv::v_uint32& a, const cv::v_uint32& b) { return a + b; }
+  static cv::v_uint32 sub(const cv::v_uint32& a, const cv::v_uint32& b) { return a - b; }
+  static Lane reduceMin(const cv::v_uint32& v) { return cv::v_reduce_min(v); }
+};
+
+// Per-lane best and second-best cost (ties: the later, i.e. higher, lane) over cost blocks;
+// `start` vectors hold the first lane index of the block each came from.
+template <typename V>
+struct TopTwo {
+  V cost1, start1, cost2, start2;
+
+  // (Unsigned "<=" is written as min(a, b) == a: two instructions instead of five on x86.)
+  void add(const V& cost, const V& start) {
+    const V min1 = cv::v_min(cost1, cost);
+    const V min2 = cv::v_min(cost2, cost);
+    const V le1 = min1 == cost;
+    const V le2 = min2 == cost;
+    cost2 = cv::v_select(le1, cost1, min2);
+    start2 = cv::v_select(le1, start1, cv::v_select(le2, start, start2));
+    cost1 = min1;
+    start1 = cv::v_select(le1, start, start1);
+  }
+};
+
+template <typename V>
+struct StripeMatcher {
+  using Ops = LaneOps<V>;
+  using Lane = typename Ops::Lane;
+  using Pixel = typename Ops::Pixel;
+  using PixelVec = typename Ops::PixelVec;
+  static constexpr int L = V::nlanes;  // cost lanes; a block of 2L lanes is one pixel vector
+
+  const KernelArgs& a;
+  Lane* column_sums;
+  Lane* window_sums;
+  Lane* right_cost;
+  Lane* right_index;
+  int W, r, D, Dp, dmax, right_length;
+  V iota;
+
+  StripeMatcher(const KernelArgs& args, const StripeBuffers& b)
+      : a(args),
+        column_sums(static_cast<Lane*>(b.column_sums) + args.padded_range),  // after column -1
+        window_sums(static_cast<Lane*>(b.window_sums)),
+        right_cost(static_cast<Lane*>(b.right_cost)),
+        right_index(static_cast<Lane*>(b.right_index)),
+        W(args.width),
+        r(args.radius),
+        D(args.range),
+        Dp(args.padded_range),
+        dmax(args.min_disparity + args.range - 1),
+        right_length(b.right_length) {
+    Lane lanes[L];
+    for (int i = 0; i < L; ++i) lanes[i] = static_cast<Lane>(i);
+    iota = cv::vx_load(lanes);
+  }
+
+  // Right-image row such that row[x + j] is R(x - d) for lane j.
+  const Pixel* rightRow(int y) const {
+    return a.right_padded->ptr<Pixel>(y) + a.right_pad - dmax;
+  }
+
+  // Lanes j, j+L of |L(x) - R(x - d)| for one row.
+  static void absDiff(Pixel l, const Pixel* right, V* lo, V* hi) {
+    cv::v_expand(cv::v_absdiff(Ops::allPixels(l), cv::vx_load(right)), *lo, *hi);
+  }
+
+  // column_sums = sum of |L - R| over rows y0 - r .. y0 + r.
+  void initColumns(int y0) {
+    std::fill(column_sums - Dp, column_sums + static_cast<size_t>(W) * Dp, Lane(0));
+    for (int y = y0 - r; y <= y0 + r; ++y) {
+      const Pixel* l = a.left->ptr<Pixel>(y);
+      const Pixel* rr = rightRow(y);
+      for (int x = 0; x < W; ++x) {
+        Lane* cs = column_sums + static_cast<size_t>(x) * Dp;
+        for (int j = 0; j < Dp; j += 2 * L) {
+          V lo, hi;
+          absDiff(l[x], rr + x + j, &lo, &hi);
+          cv::v_store(cs + j, Ops::add(cv::vx_load(cs + j), lo));
+          cv::v_store(cs + j + L, Ops::add(cv::vx_load(cs + j + L), hi));
+        }
+      }
+    }
+  }
+
+  // Rows entering (y + r) and leaving (y - r - 1) the window of centre row y.
+  struct RowPair {
+    const Pixel *left_in, *left_out, *right_in, *right_out;
+  };
+
+  // Moves column x of column_sums down one row.
+  static void slideColumn(const RowPair& rows, int x, int j, Lane* cs, V* c0, V* c1) {
+    V i0, i1, o0, o1;
+    absDiff(rows.left_in[x], rows.right_in + x + j, &i0, &i1);
+    absDiff(rows.left_out[x], rows.right_out + x + j, &o0, &o1);
+    *c0 = Ops::sub(Ops::add(cv::vx_load(cs + j), i0), o0);
+    *c1 = Ops::sub(Ops::add(cv::vx_load(cs + j + L), i1), o1);
+    cv::v_store(cs + j, *c0);
+    cv::v_store(cs + j + L, *c1);
+  }
+
+  static Cost toCost(Lane c) { return c == Ops::kMax ? kMaxCost : static_cast<Cost>(c); }
+
+  // Lowest cost over lanes, ties to the highest lane index; -1 if every lane is kMax.
+  // (The index search is a minimum over inverted indices: unsigned minimum reductions are the
+  // cheap ones on x86.)
+  int argmin(const V& cost, const V& index, Lane* min_out) const {
+    const Lane m = Ops::reduceMin(cost);
+    *min_out = m;
+    if (m == Ops::kMax) return -1;
+    const V vmax = Ops::all(Ops::kMax);
+    const Lane inverted = Ops::reduceMin(cv::v_select(cost == Ops::all(m), Ops::sub(vmax, index), vmax));
+    return static_cast<int>(Ops::kMax - inverted);
+  }
+
+  // Output rows of one centre row.
+  struct RowOutput {
+    int16_t* disparity;
+    int16_t* best;
+    int32_t* cost;
+    int16_t* second;
+    int32_t* second_cost;
+    int16_t* right;
+  };
+
+  // Centre pixel x of the current row: moves the window sums one column right (column x + r
+  // in, slid down a row first when kSlide; column x - r - 1 out), tracks the best two costs and
+  // votes for the right view. kMasked: some lanes (border truncation, padding) are not searched.
+  template <bool kSlide, bool kMasked>
+  void matchPixel(int x, const RowPair& rows, const RowOutput& out) {
+    const int jlo = std::max(0, dmax - (x - r));
+    const int jhi = std::min(D - 1, dmax - (x - (W - 1 - r)));
+    const V vmax = Ops::all(Ops::kMax);
+    // No lane fits (jhi < jlo): mask all of them.
+    const V vlo = Ops::all(jhi < jlo ? Dp : jlo), vhi = Ops::all(std::max(jhi, 0));
+    Lane* cs_in = column_sums + static_cast<size_t>(x + r) * Dp;
+    const Lane* cs_out = column_sums + (static_cast<ptrdiff_t>(x) - r - 1) * Dp;  // -1: zeros
+    Lane* rc = right_cost + (x - dmax + a.right_offset);
+    Lane* ri = right_index + (x - dmax + a.right_offset);
+    const V step = Ops::all(L);
+    V start = Ops::all(0);
+    TopTwo<V> top{vmax, start, vmax, start};
+    for (int j = 0; j < Dp; j += 2 * L) {
+      V c[2];
+      if (kSlide) {
+        slideColumn(rows, x + r, j, cs_in, &c[0], &c[1]);
+      } else {
+        c[0] = cv::vx_load(cs_in + j);
+        c[1] = cv::vx_load(cs_in + j + L);
+      }
+      for (int h = 0; h < 2; ++h) {
+        const int jj = j + h * L;
+        V w = Ops::add(cv::vx_load(window_sums + jj), Ops::sub(c[h], cv::vx_load(cs_out + jj)));
+        cv::v_store(window_sums + jj, w);
+        const V lane = Ops::add(iota, start);
+        if (kMasked) w = cv::v_select((lane < vlo) | (lane > vhi), vmax, w);
+        top.add(w, start);
+        // Right view: strictly lower cost wins (ties keep the earlier, smaller disparity).
+        const V rv = cv::vx_load(rc + jj);
+        const V lower = cv::v_min(w, rv);
+        cv::v_store(rc + jj, lower);
+        cv::v_store(ri + jj, cv::v_select(lower == rv, cv::vx_load(ri + jj), lane));
+        start = Ops::add(start, step);
+      }
+    }
+    Lane best_cost;
+    const V index1 = Ops::add(top.start1, iota);
+    const int jb = argmin(top.cost1, index1, &best_cost);
+    if (jb < 0) {
+      writeInvalid(out, x);
+      return;
+    }
+    // Second best outside lanes jb-1 .. jb+1: in each lane the best unless it is excluded
+    // (a lane holds at most one of the three), then the lane's second.
+    const V excluded = (index1 >= Ops::all(std::max(0, jb - 1))) & (index1 <= Ops::all(jb + 1));
+    const V cost2 = cv::v_select(excluded, top.cost2, top.cost1);
+    const V index2 = cv::v_select(excluded, Ops::add(top.start2, iota), index1);
+    Lane second_cost;
+    const int j2 = argmin(cost2, index2, &second_cost);
+    const int d = dmax - jb;
+    out.best[x] = static_cast<int16_t>(d);
+    out.cost[x] = static_cast<Cost>(best_cost);
+    out.second[x] = j2 < 0 ? kInvalidDisparity16 : static_cast<int16_t>(dmax - j2);
+    out.second_cost[x] = j2 < 0 ? kMaxCost : static_cast<Cost>(second_cost);
+    // Neighbour costs d - 1 (lane jb + 1) and d + 1 (lane jb - 1), if searched here.
+    const Cost c_minus = jb + 1 <= jhi ? toCost(window_sums[jb + 1]) : kMaxCost;
+    const Cost c_plus = jb - 1 >= jlo ? toCost(window_sums[jb - 1]) : kMaxCost;
+    out.disparity[x] = refineSubpixel(d, c_minus, static_cast<Cost>(best_cost), c_plus, a.subpixel);
+  }
+
+  template <bool kSlide>
+  void matchColumns(const RowPair& rows, const RowOutput& out) {
+    // Interior columns need no lane masking: every searched disparity fits.
+    const int first_full = std::max(r, dmax + r);                  // jlo == 0
+    const int last_full = std::min(W - 1 - r, W - 1 - r + (dmax - (D - 1)));  // jhi == D - 1
+    const bool padded = D != Dp;
+    for (int x = r; x <= W - 1 - r; ++x) {
+      if (!padded && x >= first_full && x <= last_full) {
+        matchPixel<kSlide, false>(x, rows, out);
+      } else {
+        matchPixel<kSlide, true>(x, rows, out);
+      }
+    }
+  }
+
+  // One centre row. `slide`: move column_sums from row y - 1 first (false on a stripe's first row).
+  void matchRow(int y, bool slide) {
+    MatchingEvidence& e = *a.out;
+    const RowOutput out{e.disparity.ptr<int16_t>(y), e.best_disparity.ptr<int16_t>(y),
+                        e.best_cost.ptr<int32_t>(y), e.second_disparity.ptr<int16_t>(y),
+                        e.second_cost.ptr<int32_t>(y), e.right_disparity.ptr<int16_t>(y)};
+    RowPair rows{};
+    if (slide) {
+      rows = {a.left->ptr<Pixel>(y + r), a.left->ptr<Pixel>(y - r - 1), rightRow(y + r), rightRow(y - r - 1)};
+    }
+    const V vmax = Ops::all(Ops::kMax);
+    for (int i = 0; i + L <= right_length; i += L) cv::v_store(right_cost + i, vmax);
+
+    // Window sums of the virtual centre column r - 1: columns -1 (zeros) .. 2r - 1, slid first.
+    for (int j = 0; j < Dp; j += 2 * L) {
+      V w0 = Ops::all(0), w1 = Ops::all(0);
+      for (int x = 0; x < 2 * r; ++x) {
+        Lane* cs = column_sums + static_cast<size_t>(x) * Dp;
+        V c0, c1;
+        if (slide) {
+          slideColumn(rows, x, j, cs, &c0, &c1);
+        } else {
+          c0 = cv::vx_load(cs + j);
+          c1 = cv::vx_load(cs + j + L);
+        }
+        w0 = Ops::add(w0, c0);
+        w1 = Ops::add(w1, c1);
+      }
+      cv::v_store(window_sums + j, w0);
+      cv::v_store(window_sums + j + L, w1);
+    }
+    for (int x = 0; x < r; ++x) writeInvalid(out, x);
+    for (int x = W - r; x < W; ++x) writeInvalid(out, x);
+    if (slide) {
+      matchColumns<true>(rows, out);
+    } else {
+      matchColumns<false>(rows, out);
+    }
+
+    int xr = 0;
+    int16_t* out_right = out.right;
+    if (sizeof(Lane) == sizeof(int16_t)) {
+      // d = max_disparity - lane, invalid where no candidate voted; int16 wraps like uint16.
+      const V vd = Ops::all(dmax), invalid = Ops::all(static_cast<uint16_t>(kInvalidDisparity16));
+      for (; xr + L <= W; xr += L) {
+        const V c = cv::vx_load(right_cost + xr + a.right_offset);
+        const V d = Ops::sub(vd, cv::vx_load(right_index + xr + a.right_offset));
+        cv::v_store(reinterpret_cast<Lane*>(out_right + xr), cv::v_select(c == vmax, invalid, d));
+      }
+    }
+    for (; xr < W; ++xr) {
+      const Lane c = right_cost[xr + a.right_offset];
+      out_right[xr] = c == Ops::kMax ? kInvalidDisparity16
+                                     : static_cast<int16_t>(dmax - static_cast<int>(right_index[xr + a.right_offset]));
+    }
+  }
+
+  static void writeInvalid(const RowOutput& out, int x) {
+    out.disparity[x] = kInvalidDisparity16;
+    out.best[x] = kInvalidDisparity16;
+    out.cost[x] = kMaxCost;
+    out.second[x] = kInvalidDisparity16;
+    out.second_cost[x] = kMaxCost;
+  }
+
+  void run() {
+    initColumns(a.y_begin);
+    for (int y = a.y_begin; y < a.y_end; ++y) matchRow(y, y > a.y_begin);
+  }
+};
+
+template <typename V>
+void matchStripe(const KernelArgs& args, const StripeBuffers& buffers) {
+  StripeMatcher<V> m(args, buffers);
+  m.run();
+}
