@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "embedded_stereo/core/disparity.h"
@@ -26,9 +27,15 @@ inline int16_t refineSubpixel(int d, Cost c_minus, Cost c0, Cost c_plus, Subpixe
                                                        : 2 * (cm - 2 * c + cp);
   if (den <= 0) return static_cast<int16_t>(base);  // flat: no information
   const int64_t num = (cm - cp) * kSubpixelScale;
-  // Round to nearest, ties away from zero.
-  int64_t offset = num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
-  offset = std::clamp<int64_t>(offset, -kSubpixelScale / 2, kSubpixelScale / 2);
+  // Round to nearest, ties away from zero. |num| and den are below 2^36, so the correctly
+  // rounded double quotient is within 2^-16 of exact and never crosses a .5 boundary that the
+  // exact quotient does not reach (|num/den - (k + 1/2)| >= 1/(2 den) > 2^-37 otherwise);
+  // quotients beyond +-kSubpixelScale are clamped anyway. A double division pipelines,
+  // an integer one would stall the matcher.
+  double q = static_cast<double>(num) / static_cast<double>(den);
+  q = std::clamp(q, -static_cast<double>(kSubpixelScale), static_cast<double>(kSubpixelScale));
+  int offset = static_cast<int>(q + std::copysign(0.5, q));  // branch-free rounding
+  offset = std::clamp(offset, -kSubpixelScale / 2, kSubpixelScale / 2);
   return static_cast<int16_t>(base + offset);
 }
 

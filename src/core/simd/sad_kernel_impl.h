@@ -222,7 +222,8 @@ struct StripeMatcher {
     }
     // Second best outside lanes jb-1 .. jb+1: in each lane the best unless it is excluded
     // (a lane holds at most one of the three), then the lane's second.
-    const V excluded = (index1 >= Ops::all(std::max(0, jb - 1))) & (index1 <= Ops::all(jb + 1));
+    const V distance = cv::v_absdiff(index1, Ops::all(jb));
+    const V excluded = cv::v_min(distance, Ops::all(1)) == distance;  // distance <= 1
     const V cost2 = cv::v_select(excluded, top.cost2, top.cost1);
     const V index2 = cv::v_select(excluded, Ops::add(top.start2, iota), index1);
     Lane second_cost;

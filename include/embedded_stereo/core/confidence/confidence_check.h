@@ -25,9 +25,11 @@ class ConfidenceCheck {
   // Ok if the evidence holds every plane the check reads, with the size of
   // evidence.best_disparity and the documented type; otherwise names the missing plane.
   virtual Status checkEvidence(const MatchingEvidence& evidence) const = 0;
-  // Evaluates row y. For each x with matched[x] != 0: if the pixel fails, keep[x] = 0;
-  // if it passes, score[x] *= its score in [0, 1]. Pixels with matched[x] == 0 are left
-  // alone. Returns the number of matched pixels of the row that fail (whatever keep[x] was).
+  // Evaluates row y. For each x with matched[x] != 0 that fails, keep[x] = 0 (keep and
+  // matched hold 0 or 1); score[x] is multiplied by the pixel's score in [0, 1] (its value
+  // is meaningful only where keep stays 1: the filter discards it elsewhere). keep is never
+  // set where matched[x] == 0. Returns the number of matched pixels of the row that fail
+  // (whatever keep[x] was). Loops are branch-free so that compilers vectorise them.
   // Requires checkEvidence(evidence).ok().
   virtual int evaluateRow(const MatchingEvidence& evidence, int y, const uint8_t* matched,
                           uint8_t* keep, float* score) const = 0;
