@@ -36,8 +36,10 @@ struct ConfidenceStatistics {
   int valid = 0;    // pixels with a disparity in the output
   int filled = 0;   // output pixels produced by the fill strategy
   // Rejections per check, in a fixed order (a pixel counts for every check it fails).
-  // Enabled checks only, named as confidenceMethodNames(), plus "min_confidence" when
-  // min_confidence > 0 (pixels that passed every check but were below it).
+  // Enabled checks only, in this order: the per-pixel checks (cost_threshold, texture,
+  // uniqueness, second_best, multi_window, left_right; counted among matched pixels), then
+  // "min_confidence" when min_confidence > 0 (pixels that passed every check but were below
+  // it), then "speckle" (kept pixels the speckle filter removed).
   std::vector<std::pair<std::string, int>> rejected;
   int measured = 0;  // output pixels kept from the evidence (valid - filled)
 };

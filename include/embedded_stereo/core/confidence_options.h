@@ -37,7 +37,8 @@ struct ConfidenceOptions {
   int left_right_max_diff = 1;
 
   // Uniqueness: keep a pixel only if second_cost >= best_cost * (1 + uniqueness_ratio),
-  // the second best taken outside best +-1. Ratio 0..10 (0.15 = StereoBM's 15 %).
+  // the second best taken outside best +-1. Ratio 0..10 (0.15 = StereoBM's 15 %). As in
+  // StereoBM, a tie at cost 0 passes (its confidence score is 0; texture_check rejects it).
   bool uniqueness_check = true;
   double uniqueness_ratio = 0.15;
 
@@ -68,9 +69,12 @@ struct ConfidenceOptions {
   double texture_threshold = 2.0;
 
   // Speckle filter (as StereoBM/SGBM): remove 4-connected regions of kept pixels whose
-  // neighbouring disparities differ by at most speckle_range pixels (0..1024, subpixel
-  // values compared) when the region has at most speckle_size pixels (1..10000000).
-  // Runs after the per-pixel checks and min_confidence.
+  // neighbouring disparities differ by at most speckle_range pixels (0..1024; subpixel
+  // values compared, the range rounded to 1/16 px) when the region has at most speckle_size
+  // pixels (1..10000000).
+  // Runs after the per-pixel checks and min_confidence. Units: StereoSGBM's speckleRange is
+  // pixels as here (it multiplies by 16 internally); StereoBM passes its speckleRange
+  // unscaled to the x16 disparity, so stereo_image_proc's BM speckle_range 4 is 0.25 here.
   bool speckle_check = false;
   int speckle_size = 100;
   double speckle_range = 2.0;

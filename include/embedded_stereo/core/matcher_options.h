@@ -8,11 +8,15 @@
 namespace embedded_stereo {
 
 // Image prefilter applied to both images before matching (thesis 3, 5.2).
+// The default is kSobelX. The thesis recommends kNone over the two filters it tested (LoG and
+// Gaussian, Table 5-1), and among those three it is right; it never tried StereoBM's x-Sobel,
+// which on the Middlebury scenes and Aloe roughly halves the bad pixels of plain SAD and is
+// what lets the defaults beat stereo_image_proc (test/core/quality_test.cpp).
 enum class Prefilter {
-  kNone,       // grey levels as they are (default; the thesis recommends it)
+  kNone,       // grey levels as they are (the thesis's choice; the tests' "raw" SAD)
   kGaussian,   // 5x5 Gaussian, sigma = 1 (binomial 1 4 6 4 1, integer, rounded)
   kLoG,        // 5x5 Laplacian of Gaussian of thesis Figure 5-1, scaled and offset
-  kSobelX,     // x-Sobel clamped to +-prefilter_cap and offset, as OpenCV StereoBM does
+  kSobelX,     // x-Sobel clamped to +-prefilter_cap and offset, as OpenCV StereoBM does (default)
 };
 
 // Subpixel refinement of the integer winner from the costs at d-1, d, d+1.
@@ -38,7 +42,7 @@ struct MatcherOptions {
   // Searched disparities are min_disparity .. min_disparity + disparity_range - 1.
   int disparity_range = 64;
   // Prefilter on both images.
-  Prefilter prefilter = Prefilter::kNone;
+  Prefilter prefilter = Prefilter::kSobelX;
   // Clamp of the x-Sobel prefilter response, grey levels, 1..63 (StereoBM's prefilter_cap).
   int prefilter_cap = 31;
   // Subpixel refinement of the output disparity.

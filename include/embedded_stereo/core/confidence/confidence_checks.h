@@ -7,8 +7,10 @@
 namespace embedded_stereo {
 
 // Minimum-SAD window thresholds (thesis 6.5.2): passes if cost_low <= best_cost / window^2
-// <= cost_high (grey levels per window pixel). Score: (high - m) / (high - low) with
-// m = best_cost / window^2 (1 if high == low) - a larger residual SAD is less trusted.
+// <= cost_high (grey levels per window pixel; compared as integer SAD bounds
+// ceil(cost_low * window^2) and floor(cost_high * window^2), with a 1e-6 tolerance so that
+// 128.0 / 49 means SAD 128). Score: (high - m) / (high - low) with m = best_cost / window^2
+// (1 if high == low): a larger residual SAD is less trusted.
 class CostThresholdCheck : public ConfidenceCheck {
  public:
   CostThresholdCheck(double cost_low, double cost_high) : low_(cost_low), high_(cost_high) {}
@@ -21,9 +23,10 @@ class CostThresholdCheck : public ConfidenceCheck {
   double low_, high_;
 };
 
-// Texture: passes if the left window's grey-level variance >= threshold^2 (threshold a
-// standard deviation in grey levels; NaN variance fails). Score v / (v + threshold^2), 1 if
-// the threshold is 0.
+// Texture: passes if the left window's grey-level variance (evidence texture) >=
+// threshold^2 (threshold: a standard deviation in grey levels of the input image; NaN
+// variance fails). Score v / (v + threshold^2) (so >= 0.5 when it passes), 1 if the
+// threshold is 0.
 class TextureCheck : public ConfidenceCheck {
  public:
   explicit TextureCheck(double min_standard_deviation) : threshold_(min_standard_deviation) {}
@@ -37,9 +40,10 @@ class TextureCheck : public ConfidenceCheck {
   double threshold_;
 };
 
-// Uniqueness: passes if second_cost >= best_cost * (1 + ratio); no second candidate
-// (second_cost == kMaxCost) passes with score 1. Score 1 - best_cost / second_cost (the
-// relative cost gap; 0 if both are 0).
+// Uniqueness: passes if second_cost >= best_cost * (1 + ratio) (single precision, exact for
+// 8-bit costs); no second candidate (second_cost == kMaxCost) passes with score 1. Score
+// 1 - best_cost / second_cost, the relative cost gap (0 if both are 0: a perfect tie passes
+// the rule but carries no confidence).
 class UniquenessCheck : public ConfidenceCheck {
  public:
   explicit UniquenessCheck(double ratio) : ratio_(ratio) {}
@@ -53,7 +57,8 @@ class UniquenessCheck : public ConfidenceCheck {
 };
 
 // Second-best match distance (thesis 6.5.1): passes if |second_disparity - best_disparity|
-// <= max_distance; no second candidate passes with score 1.
+// <= max_distance, score 1 - distance / (max_distance + 1); no second candidate
+// (second_disparity invalid) passes with score 1.
 class SecondBestCheck : public ConfidenceCheck {
  public:
   explicit SecondBestCheck(int max_distance) : max_distance_(max_distance) {}
@@ -67,7 +72,7 @@ class SecondBestCheck : public ConfidenceCheck {
 };
 
 // Multi-window distance (thesis 6.4.1): passes if |small_window_disparity - best_disparity|
-// <= max_diff; an invalid small-window disparity fails.
+// <= max_diff, score 1 - diff / (max_diff + 1); an invalid small-window disparity fails.
 class MultiWindowCheck : public ConfidenceCheck {
  public:
   explicit MultiWindowCheck(int max_diff) : max_diff_(max_diff) {}
@@ -82,8 +87,8 @@ class MultiWindowCheck : public ConfidenceCheck {
 };
 
 // Left-right correspondence (thesis 6.4.2): offset = right_disparity[y][x - d] - d with d the
-// integer best disparity; passes if |offset| <= max_diff. x - d outside the image or an
-// invalid right disparity fails (offset invalid). Optionally writes the offset of every
+// integer best disparity; passes if |offset| <= max_diff, score 1 - |offset| / (max_diff + 1).
+// x - d outside the image or an invalid right disparity fails (offset invalid). Optionally writes the offset of every
 // pixel (CV_16SC1 pixels, kInvalidDisparity16 where unmatched or not computable) into a plane
 // set with setOffsetPlane() (must have the evidence's size; the caller sizes it).
 class LeftRightCheck : public ConfidenceCheck {

@@ -22,4 +22,10 @@ Status onlyMethod(const std::string& method, const ConfidenceOptions& base, Conf
 // `base` with every method switched off (the filter's conversion cost alone).
 ConfidenceOptions noMethods(const ConfidenceOptions& base);
 
+// Timing one method (benchmark): on the same evidence, time ConfidenceFilter::apply() with
+// onlyMethod(name, base) and with noMethods(base); the difference is the method's cost. A
+// fill strategy: noMethods(base) with `fill` set, minus the same with kInvalidate (or with
+// the checks that produce the holes, for realistic input). The evidence must carry the
+// planes evidenceRequest() asks for.
+
 }  // namespace embedded_stereo

@@ -32,7 +32,6 @@ class DisparityFill {
   cv::Mat float_planes_[2];      // CV_32FC1: weighted sums
   std::vector<int> row_a_, row_b_, row_c_, row_d_;      // per-row work
   std::vector<float> val_a_, val_b_, val_c_, val_d_;    // per-row work
-  std::vector<double> boundaries_;
   std::vector<float> weights_;
 };
 
