@@ -1,0 +1,261 @@
+// Speed of our SAD matcher against OpenCV's StereoBM in the same process (issue 2 benchmark),
+// and the cost of the confidence filter relative to matching. Not a test: it prints a table.
+//
+//   stereo_benchmark [--repeat N]      (N timed frames per measurement, default 15)
+//
+// Ours: CpuBackend, prefilter none, subpixel off, no checks: plain winner-take-all SAD, which
+// still produces the whole evidence (best and second-best cost and disparity, right-view
+// disparity). StereoBM: same window and range, texture 0, uniqueness 0, speckle 0,
+// disp12MaxDiff -1. StereoBM cannot run without a prefilter; it uses its cheapest, x-Sobel
+// (cap 31, one pass over the image), so the ratio compares the matching work.
+// Images: Debian's Aloe pair (opencv-doc) resized to each size, else random texture.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "embedded_stereo/backends/cpu_backend.h"
+#include "embedded_stereo/core/confidence_filter.h"
+#include "embedded_stereo/core/sad_matcher.h"
+
+namespace embedded_stereo {
+namespace {
+
+struct BenchmarkCase {
+  int width, height, disparity_range, window_size;
+};
+
+struct StereoPair {
+  cv::Mat left, right;  // CV_8UC1
+  std::string source;
+};
+
+// Aloe resized to the size (real texture and disparities), or a random texture shifted by a
+// few pixels when opencv-doc is not installed.
+StereoPair makePair(int width, int height) {
+  const std::string dir = "/usr/share/doc/opencv-doc/examples/data/";
+  StereoPair pair;
+  const cv::Mat left = cv::imread(dir + "aloeL.jpg", cv::IMREAD_GRAYSCALE);
+  const cv::Mat right = cv::imread(dir + "aloeR.jpg", cv::IMREAD_GRAYSCALE);
+  if (!left.empty() && !right.empty()) {
+    cv::resize(left, pair.left, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+    cv::resize(right, pair.right, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+    pair.source = "aloe resized";
+    return pair;
+  }
+  cv::Mat noise(height, width + 16, CV_8UC1);
+  cv::RNG(1).fill(noise, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(noise, noise, cv::Size(3, 3), 0.8);
+  pair.left = noise(cv::Rect(16, 0, width, height)).clone();
+  pair.right = noise(cv::Rect(0, 0, width, height)).clone();
+  pair.source = "random texture";
+  return pair;
+}
+
+// Median wall time and median process CPU time of `frame`, milliseconds, after two warm-up
+// calls. On a loaded machine the single-thread CPU time is the steadier measure of the work.
+struct FrameTime {
+  double wall_ms;
+  double cpu_ms;
+};
+
+double cpuMilliseconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+FrameTime timeFrames(int repeat, const std::function<void()>& frame) {
+  frame();
+  frame();
+  std::vector<double> wall, cpu;
+  for (int i = 0; i < repeat; ++i) {
+    const double c0 = cpuMilliseconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    frame();
+    const auto t1 = std::chrono::steady_clock::now();
+    cpu.push_back(cpuMilliseconds() - c0);
+    wall.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  return {median(wall), median(cpu)};
+}
+
+// Single-thread work of `frame`: median process CPU time, milliseconds.
+double medianCpuMilliseconds(int repeat, const std::function<void()>& frame) {
+  return timeFrames(repeat, frame).cpu_ms;
+}
+
+void check(const Status& s, const char* what) {
+  if (s.ok()) return;
+  std::fprintf(stderr, "%s failed: %s\n", what, s.message().c_str());
+  std::exit(1);
+}
+
+MatcherOptions rawMatcherOptions(const BenchmarkCase& c, int threads) {
+  MatcherOptions o;
+  o.window_size = c.window_size;
+  o.min_disparity = 0;
+  o.disparity_range = c.disparity_range;
+  o.prefilter = Prefilter::kNone;
+  o.subpixel = Subpixel::kOff;
+  o.threads = threads;
+  return o;
+}
+
+cv::Ptr<cv::StereoBM> matchingOnlyStereoBm(const BenchmarkCase& c) {
+  cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(c.disparity_range, c.window_size);
+  bm->setPreFilterType(cv::StereoBM::PREFILTER_XSOBEL);
+  bm->setPreFilterCap(31);
+  bm->setMinDisparity(0);
+  bm->setTextureThreshold(0);
+  bm->setUniquenessRatio(0);
+  bm->setSpeckleWindowSize(0);
+  bm->setSpeckleRange(0);
+  bm->setDisp12MaxDiff(-1);
+  return bm;
+}
+
+// Times ours and StereoBM alternately (ours, BM, ours, BM) so that load on a shared machine
+// hits both alike; each result is the smaller median of its two rounds.
+void runMatchingCase(const BenchmarkCase& c, bool single_thread, int repeat) {
+  cv::setNumThreads(single_thread ? 1 : -1);  // -1: OpenCV's default (all cores)
+  const StereoPair pair = makePair(c.width, c.height);
+  CpuBackend backend;
+  check(backend.configure(rawMatcherOptions(c, single_thread ? 1 : 0)), "configure");
+  MatchingEvidence evidence;
+  const cv::Ptr<cv::StereoBM> bm = matchingOnlyStereoBm(c);
+  cv::Mat bm_disparity;
+  auto ours = [&] { check(backend.compute(pair.left, pair.right, &evidence), "compute"); };
+  auto stereo_bm = [&] { bm->compute(pair.left, pair.right, bm_disparity); };
+  FrameTime ours_t{1e30, 1e30}, bm_t{1e30, 1e30};
+  for (int round = 0; round < 2; ++round) {
+    const FrameTime o = timeFrames(repeat, ours), b = timeFrames(repeat, stereo_bm);
+    ours_t = {std::min(ours_t.wall_ms, o.wall_ms), std::min(ours_t.cpu_ms, o.cpu_ms)};
+    bm_t = {std::min(bm_t.wall_ms, b.wall_ms), std::min(bm_t.cpu_ms, b.cpu_ms)};
+  }
+  const std::string size = std::to_string(c.width) + "x" + std::to_string(c.height);
+  std::printf("%-9s %5d %4dx%-2d %-7s | %8.2f %8.2f %6.2f | %8.2f %8.2f %6.2f\n", size.c_str(),
+              c.disparity_range, c.window_size, c.window_size, single_thread ? "1" : "all",
+              ours_t.wall_ms, bm_t.wall_ms, bm_t.wall_ms / ours_t.wall_ms, ours_t.cpu_ms,
+              bm_t.cpu_ms, bm_t.cpu_ms / ours_t.cpu_ms);
+}
+
+struct ConfidenceVariant {
+  const char* name;
+  ConfidenceOptions options;
+};
+
+// Each confidence method alone (parameters as the thesis or StereoBM users set them), then
+// the defaults and combinations.
+std::vector<ConfidenceVariant> confidenceVariants() {
+  ConfidenceOptions none;
+  none.left_right_check = false;
+  none.uniqueness_check = false;
+  std::vector<ConfidenceVariant> v{{"no check (output conversion)", none}};
+  auto add = [&](const char* name, auto enable) {
+    ConfidenceOptions o = none;
+    enable(&o);
+    v.push_back({name, o});
+  };
+  auto cost = [](ConfidenceOptions* o) {
+    o->cost_threshold_check = true;
+    o->cost_low = 2.6;
+    o->cost_high = 15.3;
+  };
+  add("left-right consistency", [](ConfidenceOptions* o) { o->left_right_check = true; });
+  add("uniqueness 0.15", [](ConfidenceOptions* o) { o->uniqueness_check = true; });
+  add("minimum-SAD thresholds", cost);
+  add("second-best distance", [](ConfidenceOptions* o) { o->second_best_check = true; });
+  add("texture (std dev 2)", [](ConfidenceOptions* o) { o->texture_check = true; });
+  add("multi-window (window - 2)", [](ConfidenceOptions* o) { o->multi_window_check = true; });
+  add("speckle (100 px, 2 px)", [](ConfidenceOptions* o) { o->speckle_check = true; });
+  v.push_back({"defaults (ConfidenceOptions{})", ConfidenceOptions{}});
+  add("cheap: lr + uniq + SAD thr + 2nd", [&](ConfidenceOptions* o) {
+    o->left_right_check = o->uniqueness_check = o->second_best_check = true;
+    cost(o);
+  });
+  return v;
+}
+
+// Cost of each confidence method as a fraction of the raw matching time: the filter's time
+// and, for methods that need an optional evidence plane, the extra matching time for it.
+void runConfidenceCosts(const BenchmarkCase& c, int repeat) {
+  cv::setNumThreads(1);
+  const StereoPair pair = makePair(c.width, c.height);
+  CpuBackend backend;
+  MatchingEvidence evidence;
+  auto match = [&] { check(backend.compute(pair.left, pair.right, &evidence), "compute"); };
+  check(backend.configure(rawMatcherOptions(c, 1)), "configure");
+  const double matching_ms = medianCpuMilliseconds(repeat, match);
+  std::printf("\nconfidence cost, %dx%d/%d/%dx%d, single thread, CPU ms, raw matching %.2f ms:\n",
+              c.width, c.height, c.disparity_range, c.window_size, c.window_size, matching_ms);
+  std::printf("  %-34s %9s %8s | %14s\n", "method", "filter ms", "filter %", "evidence extra");
+  for (const ConfidenceVariant& v : confidenceVariants()) {
+    ConfidenceFilter filter;
+    check(filter.setOptions(v.options), v.name);
+    const EvidenceRequest request = filter.evidenceRequest();
+    double extra_ms = 0.0;
+    check(backend.configure(rawMatcherOptions(c, 1), request), "configure");
+    if (request.small_window || request.texture) {
+      extra_ms = medianCpuMilliseconds(repeat, match) - matching_ms;
+    } else {
+      match();
+    }
+    cv::Mat disparity, confidence;
+    ConfidenceStatistics statistics;
+    const double ms = medianCpuMilliseconds(repeat, [&] {
+      check(filter.apply(evidence, &disparity, &confidence, &statistics), v.name);
+    });
+    std::printf("  %-34s %9.3f %7.1f%% | %+8.2f ms %4.0f%%\n", v.name, ms, 100.0 * ms / matching_ms,
+                extra_ms, 100.0 * extra_ms / matching_ms);
+  }
+}
+
+}  // namespace
+}  // namespace embedded_stereo
+
+int main(int argc, char** argv) {
+  using embedded_stereo::BenchmarkCase;
+  int repeat = 15;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
+      repeat = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--repeat N]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (repeat < 1) {
+    std::fprintf(stderr, "--repeat must be >= 1\n");
+    return 2;
+  }
+  const std::vector<BenchmarkCase> cases{{352, 288, 32, 7}, {640, 480, 64, 9}, {1280, 720, 128, 9}};
+  const embedded_stereo::StereoPair sample = embedded_stereo::makePair(64, 48);
+  std::printf("SAD kernel: %s; OpenCV %s, %d threads by default; images: %s; median of %d frames\n",
+              embedded_stereo::SadMatcher::simdName(), CV_VERSION, cv::getNumberOfCPUs(),
+              sample.source.c_str(), repeat);
+  std::printf("times in ms per frame (wall, then process CPU); ratio = StereoBM / ours "
+              "(>= 1: ours at least as fast)\n\n");
+  std::printf("%-9s %5s %7s %-7s | %8s %8s %6s | %8s %8s %6s\n", "size", "range", "window",
+              "threads", "ours", "BM", "ratio", "ours cpu", "BM cpu", "ratio");
+  for (bool single_thread : {true, false}) {
+    for (const BenchmarkCase& c : cases) embedded_stereo::runMatchingCase(c, single_thread, repeat);
+  }
+  embedded_stereo::runConfidenceCosts(cases[1], repeat);
+  return 0;
+}
