@@ -33,7 +33,9 @@ struct MatchingEvidence {
   cv::Mat right_disparity;
 
   // Optional planes, empty unless the matcher was asked for them (later confidence methods).
-  // Integer disparity found with a window 2 smaller (multi-window distance). CV_16SC1.
+  // Integer disparity found with a window 2 smaller (multi-window distance): the minimum of
+  // the smaller window's SAD over the same pixels and candidate disparities as the main
+  // window (ties: smallest d), computed in the same pass. CV_16SC1.
   cv::Mat small_window_disparity;
   // Variance of the left grey levels (before any prefilter) over the window, grey levels^2,
   // so texture thresholds mean the same for every backend. CV_32FC1; NaN where the window

@@ -55,8 +55,7 @@ class SadMatcher {
  private:
   MatcherOptions options_;
   EvidenceRequest request_;
-  std::unique_ptr<Workspace> workspace_;        // the main pass
-  std::unique_ptr<Workspace> small_workspace_;  // the small-window pass
+  std::unique_ptr<Workspace> workspace_;
 };
 
 // Plain brute-force reference of the same rules (each window summed directly, no SIMD, no

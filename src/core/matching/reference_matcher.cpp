@@ -23,9 +23,10 @@ Cost windowSad(const cv::Mat& l, const cv::Mat& r, int x, int y, int d, int radi
   return sum;
 }
 
-// Evidence of one window size (no small-window or texture planes).
+// Evidence of one window size (no texture plane). With `small` the small-window disparity
+// too: the winner of the window 2 smaller among the same pixels and candidates.
 void referencePass(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
-                   int window, MatchingEvidence* e) {
+                   int window, MatchingEvidence* e, cv::Mat* small) {
   const int W = left.cols, H = left.rows, r = window / 2;
   const int dmin = o.min_disparity, D = o.disparity_range;
   e->create(H, W);
@@ -35,6 +36,10 @@ void referencePass(const cv::Mat& left, const cv::Mat& right, const MatcherOptio
   e->second_disparity.setTo(kInvalidDisparity16);
   e->second_cost.setTo(kMaxCost);
   e->right_disparity.setTo(kInvalidDisparity16);
+  if (small) {
+    small->create(H, W, CV_16SC1);
+    small->setTo(kInvalidDisparity16);
+  }
   std::vector<Cost> volume(static_cast<size_t>(W) * D);  // costs of one row, kMaxCost = none
   for (int y = r; y < H - r; ++y) {
     std::fill(volume.begin(), volume.end(), kMaxCost);
@@ -48,6 +53,16 @@ void referencePass(const cv::Mat& left, const cv::Mat& right, const MatcherOptio
         if (volume[x * D + k] != kMaxCost && (best < 0 || volume[x * D + k] < volume[x * D + best])) best = k;
       }
       if (best < 0) continue;
+      if (small) {
+        int small_best = -1;
+        Cost small_cost = kMaxCost;
+        for (int k = 0; k < D; ++k) {
+          if (volume[x * D + k] == kMaxCost) continue;
+          const Cost c = windowSad(left, right, x, y, dmin + k, r - 1);
+          if (c < small_cost) small_best = k, small_cost = c;
+        }
+        small->ptr<int16_t>(y)[x] = static_cast<int16_t>(dmin + small_best);
+      }
       int second = -1;
       for (int k = 0; k < D; ++k) {
         if (std::abs(k - best) <= 1 || volume[x * D + k] == kMaxCost) continue;
@@ -87,18 +102,17 @@ Status computeReferenceEvidence(const cv::Mat& left, const cv::Mat& right,
   if (!s.ok()) return s;
   s = checkMatchingInput(left, right, options.window_size);
   if (!s.ok()) return s;
-  referencePass(left, right, options, options.window_size, evidence);
+  if (request.small_window && options.window_size < 5) {
+    return Status::Error("the small-window plane needs window_size >= 5");
+  }
+  referencePass(left, right, options, options.window_size, evidence,
+                request.small_window ? &evidence->small_window_disparity : nullptr);
+  if (!request.small_window) evidence->small_window_disparity.release();
   evidence->min_disparity = options.min_disparity;
   evidence->disparity_range = options.disparity_range;
   evidence->window_size = options.window_size;
   evidence->subpixel = options.subpixel != Subpixel::kOff;
   evidence->backend = "reference";
-  if (request.small_window) {
-    if (options.window_size < 5) return Status::Error("the small-window plane needs window_size >= 5");
-    MatchingEvidence small;
-    referencePass(left, right, options, options.window_size - 2, &small);
-    evidence->small_window_disparity = small.best_disparity;
-  }
   if (request.texture) computeWindowVariance(left, options.window_size, &evidence->texture);
   return Status::Ok();
 }

@@ -49,7 +49,6 @@ struct SadMatcher::Workspace {
   cv::Mat right_padded;
   std::vector<cv::Mat> stripe_memory;  // one block per stripe
   std::vector<simd::StripeBuffers> buffers;
-  MatchingEvidence evidence;           // output of a pass whose planes are not all wanted
 
   void prepare(int w, int h, int t, int win, int dmin, int drange, int nstripes) {
     if (w == width && h == height && t == type && win == window && dmin == min_disparity &&
@@ -74,8 +73,8 @@ struct SadMatcher::Workspace {
     right_padded.setTo(0);
     right_offset = std::max(0, dmax - r);
     right_length = roundUp(w + padded_range + std::abs(dmax) + right_offset + lanes, lanes);
-    const size_t bytes = (static_cast<size_t>(w + 1) * padded_range + padded_range +
-                          2 * static_cast<size_t>(right_length)) * lane_bytes + 64 * 5;
+    const size_t bytes = (2 * (static_cast<size_t>(w + 1) * padded_range + padded_range) +
+                          2 * static_cast<size_t>(right_length)) * lane_bytes + 64 * 6;
     stripe_memory.resize(nstripes);
     buffers.resize(nstripes);
     for (int s = 0; s < nstripes; ++s) {
@@ -91,12 +90,14 @@ struct SadMatcher::Workspace {
       b.window_sums = take(static_cast<size_t>(padded_range) * lane_bytes);
       b.right_cost = take(static_cast<size_t>(right_length) * lane_bytes);
       b.right_index = take(static_cast<size_t>(right_length) * lane_bytes);
+      b.small_column_sums = take(static_cast<size_t>(w + 1) * padded_range * lane_bytes);
+      b.small_window_sums = take(static_cast<size_t>(padded_range) * lane_bytes);
       b.right_length = right_length;
     }
   }
 };
 
-SadMatcher::SadMatcher() : workspace_(new Workspace), small_workspace_(new Workspace) {}
+SadMatcher::SadMatcher() : workspace_(new Workspace) {}
 SadMatcher::~SadMatcher() = default;
 
 const char* SadMatcher::simdName() { return selectKernels().name; }
@@ -160,6 +161,7 @@ namespace {
 
 void fillInvalidRows(MatchingEvidence* e, int y0, int y1) {
   for (int y = y0; y < y1; ++y) {
+    if (!e->small_window_disparity.empty()) e->small_window_disparity.row(y).setTo(kInvalidDisparity16);
     e->disparity.row(y).setTo(kInvalidDisparity16);
     e->best_disparity.row(y).setTo(kInvalidDisparity16);
     e->best_cost.row(y).setTo(kMaxCost);
@@ -171,9 +173,9 @@ void fillInvalidRows(MatchingEvidence* e, int y0, int y1) {
 
 }  // namespace
 
-// One matching pass of window `window` over prepared images into `out`.
+// The matching pass over prepared images into `out` (with the small window if asked).
 static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Mat& right,
-                    const MatcherOptions& o, int window, MatchingEvidence* out);
+                    const MatcherOptions& o, bool small_window, MatchingEvidence* out);
 
 Status SadMatcher::compute(const cv::Mat& left, const cv::Mat& right, MatchingEvidence* evidence) {
   Status s = checkMatchingInput(left, right, options_.window_size);
@@ -187,18 +189,12 @@ Status SadMatcher::compute(const cv::Mat& left, const cv::Mat& right, MatchingEv
   evidence->window_size = options_.window_size;
   evidence->subpixel = options_.subpixel != Subpixel::kOff;
   evidence->backend = "cpu";
-  runPass(workspace_.get(), left, right, options_, options_.window_size, evidence);
   if (request_.small_window) {
-    MatcherOptions small = options_;
-    small.window_size -= 2;
-    small.subpixel = Subpixel::kOff;
-    MatchingEvidence& e = small_workspace_->evidence;
-    e.create(left.rows, left.cols);
-    runPass(small_workspace_.get(), left, right, small, small.window_size, &e);
-    e.best_disparity.copyTo(evidence->small_window_disparity);
+    evidence->small_window_disparity.create(left.rows, left.cols, CV_16SC1);
   } else {
     evidence->small_window_disparity.release();
   }
+  runPass(workspace_.get(), left, right, options_, request_.small_window, evidence);
   if (request_.texture) {
     computeWindowVariance(left, options_.window_size, &evidence->texture);
   } else {
@@ -208,7 +204,8 @@ Status SadMatcher::compute(const cv::Mat& left, const cv::Mat& right, MatchingEv
 }
 
 static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Mat& right,
-                    const MatcherOptions& o, int window, MatchingEvidence* out) {
+                    const MatcherOptions& o, bool small_window, MatchingEvidence* out) {
+  const int window = o.window_size;
   const int r = window / 2;
   const int rows = left.rows - 2 * r;  // centre rows r .. H-1-r
   int threads = o.threads > 0 ? o.threads : std::max(1, cv::getNumThreads());
@@ -237,6 +234,7 @@ static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Ma
   base.padded_range = ws->padded_range;
   base.right_offset = ws->right_offset;
   base.subpixel = o.subpixel;
+  base.small_window = small_window;
   base.out = out;
   const simd::StripeKernel kernel = ws->wide ? ws->kernels->match16 : ws->kernels->match8;
 

@@ -25,6 +25,7 @@ struct KernelArgs {
   int right_offset = 0;                   // right-view buffer index = x_r + right_offset
   Subpixel subpixel = Subpixel::kOff;
   int y_begin = 0, y_end = 0;
+  bool small_window = false;              // also the window 2 smaller (needs radius >= 2)
   MatchingEvidence* out = nullptr;        // rows y_begin..y_end-1 are written
 };
 
@@ -32,6 +33,8 @@ struct KernelArgs {
 struct StripeBuffers {
   void* column_sums = nullptr;   // (width + 1) * padded_range lanes: a zero column, then one per x
   void* window_sums = nullptr;   // padded_range lanes
+  void* small_column_sums = nullptr;  // as column_sums, for the small window
+  void* small_window_sums = nullptr;  // as window_sums, for the small window
   void* right_cost = nullptr;    // right_length lanes
   void* right_index = nullptr;   // right_length lanes
   int right_length = 0;

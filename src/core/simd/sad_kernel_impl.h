@@ -12,6 +12,14 @@
 //
 // (No include guard: included once per instruction set.)
 
+#if defined(__GNUC__) || defined(__clang__)
+#define EMBEDDED_STEREO_NOINLINE __attribute__((noinline))
+#define EMBEDDED_STEREO_INLINE inline __attribute__((always_inline))
+#else
+#define EMBEDDED_STEREO_NOINLINE
+#define EMBEDDED_STEREO_INLINE inline
+#endif
+
 template <typename V>
 struct LaneOps;
 
@@ -83,6 +91,8 @@ struct StripeMatcher {
   const KernelArgs& a;
   Lane* column_sums;
   Lane* window_sums;
+  Lane* small_column_sums;  // the window 2 smaller, when a.small_window
+  Lane* small_window_sums;
   Lane* right_cost;
   Lane* right_index;
   int W, r, D, Dp, dmax, right_length;
@@ -92,6 +102,8 @@ struct StripeMatcher {
       : a(args),
         column_sums(static_cast<Lane*>(b.column_sums) + args.padded_range),  // after column -1
         window_sums(static_cast<Lane*>(b.window_sums)),
+        small_column_sums(static_cast<Lane*>(b.small_column_sums) + args.padded_range),
+        small_window_sums(static_cast<Lane*>(b.small_window_sums)),
         right_cost(static_cast<Lane*>(b.right_cost)),
         right_index(static_cast<Lane*>(b.right_index)),
         W(args.width),
@@ -110,22 +122,23 @@ struct StripeMatcher {
     return a.right_padded->ptr<Pixel>(y) + a.right_pad - dmax;
   }
 
-  // Lanes j, j+L of |L(x) - R(x - d)| for one row.
-  static void absDiff(Pixel l, const Pixel* right, V* lo, V* hi) {
-    cv::v_expand(cv::v_absdiff(Ops::allPixels(l), cv::vx_load(right)), *lo, *hi);
+  // Lanes j, j+L of |L(x) - R(x - d)| for one row (l: L(x) in every lane).
+  static void absDiff(const PixelVec& l, const Pixel* right, V* lo, V* hi) {
+    cv::v_expand(cv::v_absdiff(l, cv::vx_load(right)), *lo, *hi);
   }
 
-  // column_sums = sum of |L - R| over rows y0 - r .. y0 + r.
-  void initColumns(int y0) {
-    std::fill(column_sums - Dp, column_sums + static_cast<size_t>(W) * Dp, Lane(0));
-    for (int y = y0 - r; y <= y0 + r; ++y) {
+  // sums = sum of |L - R| over rows y_first .. y_last, for every column (and column -1 = 0).
+  void initColumns(Lane* sums, int y_first, int y_last) {
+    std::fill(sums - Dp, sums + static_cast<size_t>(W) * Dp, Lane(0));
+    for (int y = y_first; y <= y_last; ++y) {
       const Pixel* l = a.left->ptr<Pixel>(y);
       const Pixel* rr = rightRow(y);
       for (int x = 0; x < W; ++x) {
-        Lane* cs = column_sums + static_cast<size_t>(x) * Dp;
+        Lane* cs = sums + static_cast<size_t>(x) * Dp;
+        const PixelVec lx = Ops::allPixels(l[x]);
         for (int j = 0; j < Dp; j += 2 * L) {
           V lo, hi;
-          absDiff(l[x], rr + x + j, &lo, &hi);
+          absDiff(lx, rr + x + j, &lo, &hi);
           cv::v_store(cs + j, Ops::add(cv::vx_load(cs + j), lo));
           cv::v_store(cs + j + L, Ops::add(cv::vx_load(cs + j + L), hi));
         }
@@ -138,11 +151,19 @@ struct StripeMatcher {
     const Pixel *left_in, *left_out, *right_in, *right_out;
   };
 
-  // Moves column x of column_sums down one row.
-  static void slideColumn(const RowPair& rows, int x, int j, Lane* cs, V* c0, V* c1) {
+  // The left pixels of column x entering and leaving the window, in every lane.
+  struct ColumnPixels {
+    PixelVec in, out;
+  };
+  static ColumnPixels columnPixels(const RowPair& rows, int x) {
+    return {Ops::allPixels(rows.left_in[x]), Ops::allPixels(rows.left_out[x])};
+  }
+
+  // Moves lanes j .. j + 2L of column x of column_sums down one row.
+  static void slideColumn(const ColumnPixels& p, RowPair rows, int x, int j, Lane* cs, V* c0, V* c1) {
     V i0, i1, o0, o1;
-    absDiff(rows.left_in[x], rows.right_in + x + j, &i0, &i1);
-    absDiff(rows.left_out[x], rows.right_out + x + j, &o0, &o1);
+    absDiff(p.in, rows.right_in + x + j, &i0, &i1);
+    absDiff(p.out, rows.right_out + x + j, &o0, &o1);
     *c0 = Ops::sub(Ops::add(cv::vx_load(cs + j), i0), o0);
     *c1 = Ops::sub(Ops::add(cv::vx_load(cs + j + L), i1), o1);
     cv::v_store(cs + j, *c0);
@@ -171,40 +192,75 @@ struct StripeMatcher {
     int16_t* second;
     int32_t* second_cost;
     int16_t* right;
+    int16_t* small;  // small-window disparity, or null
   };
 
   // Centre pixel x of the current row: moves the window sums one column right (column x + r
   // in, slid down a row first when kSlide; column x - r - 1 out), tracks the best two costs and
   // votes for the right view. kMasked: some lanes (border truncation, padding) are not searched.
-  template <bool kSlide, bool kMasked>
-  void matchPixel(int x, const RowPair& rows, const RowOutput& out) {
+  template <bool kSlide, bool kMasked, bool kSmall>
+  // (Members and rows are copied into locals: stores through the lane pointers could alias
+  // them, and the compiler would reload them after every store.)
+  EMBEDDED_STEREO_INLINE void matchPixel(int x, const RowPair rows, const RowPair small_rows,
+                                         const RowOutput& out) {
+    Lane* const window_sums = this->window_sums;
+    Lane* const small_window_sums = this->small_window_sums;
+    const int r = this->r, Dp = this->Dp, dmax = this->dmax, W = this->W, D = this->D;
+    const V iota = this->iota;
     const int jlo = std::max(0, dmax - (x - r));
     const int jhi = std::min(D - 1, dmax - (x - (W - 1 - r)));
     const V vmax = Ops::all(Ops::kMax);
     // No lane fits (jhi < jlo): mask all of them.
     const V vlo = Ops::all(jhi < jlo ? Dp : jlo), vhi = Ops::all(std::max(jhi, 0));
+    Lane* const column_sums = this->column_sums;
+    Lane* const small_column_sums = this->small_column_sums;
     Lane* cs_in = column_sums + static_cast<size_t>(x + r) * Dp;
     const Lane* cs_out = column_sums + (static_cast<ptrdiff_t>(x) - r - 1) * Dp;  // -1: zeros
+    // The small window (radius r - 1) moves by column x + r - 1 in and column x - r out.
+    Lane* small_in = small_column_sums + static_cast<size_t>(x + r - 1) * Dp;
+    const Lane* small_out = small_column_sums + static_cast<size_t>(x - r) * Dp;
     Lane* rc = right_cost + (x - dmax + a.right_offset);
     Lane* ri = right_index + (x - dmax + a.right_offset);
+    const Subpixel subpixel = a.subpixel;
     const V step = Ops::all(L);
     V start = Ops::all(0);
     TopTwo<V> top{vmax, start, vmax, start};
+    V small_cost = vmax, small_start = start;
+    ColumnPixels pixels{}, small_pixels{};
+    if (kSlide) pixels = columnPixels(rows, x + r);
+    if (kSlide && kSmall) small_pixels = columnPixels(small_rows, x + r - 1);
     for (int j = 0; j < Dp; j += 2 * L) {
-      V c[2];
+      V c[2], sc[2];
       if (kSlide) {
-        slideColumn(rows, x + r, j, cs_in, &c[0], &c[1]);
+        slideColumn(pixels, rows, x + r, j, cs_in, &c[0], &c[1]);
+        if (kSmall) slideColumn(small_pixels, small_rows, x + r - 1, j, small_in, &sc[0], &sc[1]);
       } else {
         c[0] = cv::vx_load(cs_in + j);
         c[1] = cv::vx_load(cs_in + j + L);
+        if (kSmall) {
+          sc[0] = cv::vx_load(small_in + j);
+          sc[1] = cv::vx_load(small_in + j + L);
+        }
       }
       for (int h = 0; h < 2; ++h) {
         const int jj = j + h * L;
         V w = Ops::add(cv::vx_load(window_sums + jj), Ops::sub(c[h], cv::vx_load(cs_out + jj)));
         cv::v_store(window_sums + jj, w);
         const V lane = Ops::add(iota, start);
-        if (kMasked) w = cv::v_select((lane < vlo) | (lane > vhi), vmax, w);
+        V outside;
+        if (kMasked) {
+          outside = (lane < vlo) | (lane > vhi);
+          w = cv::v_select(outside, vmax, w);
+        }
         top.add(w, start);
+        if (kSmall) {
+          V ws = Ops::add(cv::vx_load(small_window_sums + jj), Ops::sub(sc[h], cv::vx_load(small_out + jj)));
+          cv::v_store(small_window_sums + jj, ws);
+          if (kMasked) ws = cv::v_select(outside, vmax, ws);  // same candidates as the main window
+          const V lower = cv::v_min(small_cost, ws);
+          small_start = cv::v_select(lower == ws, start, small_start);  // ties: higher lane
+          small_cost = lower;
+        }
         // Right view: strictly lower cost wins (ties keep the earlier, smaller disparity).
         const V rv = cv::vx_load(rc + jj);
         const V lower = cv::v_min(w, rv);
@@ -219,6 +275,10 @@ struct StripeMatcher {
     if (jb < 0) {
       writeInvalid(out, x);
       return;
+    }
+    if (kSmall) {
+      Lane small_min;
+      out.small[x] = static_cast<int16_t>(dmax - argmin(small_cost, Ops::add(small_start, iota), &small_min));
     }
     // Second best outside lanes jb-1 .. jb+1: in each lane the best unless it is excluded
     // (a lane holds at most one of the three), then the lane's second.
@@ -236,20 +296,22 @@ struct StripeMatcher {
     // Neighbour costs d - 1 (lane jb + 1) and d + 1 (lane jb - 1), if searched here.
     const Cost c_minus = jb + 1 <= jhi ? toCost(window_sums[jb + 1]) : kMaxCost;
     const Cost c_plus = jb - 1 >= jlo ? toCost(window_sums[jb - 1]) : kMaxCost;
-    out.disparity[x] = refineSubpixel(d, c_minus, static_cast<Cost>(best_cost), c_plus, a.subpixel);
+    out.disparity[x] = refineSubpixel(d, c_minus, static_cast<Cost>(best_cost), c_plus, subpixel);
   }
 
-  template <bool kSlide>
-  void matchColumns(const RowPair& rows, const RowOutput& out) {
+  // Each variant is its own function (not inlined into matchRow), so the register allocation of
+  // one variant's loop does not pay for the others'.
+  template <bool kSlide, bool kSmall>
+  EMBEDDED_STEREO_NOINLINE void matchColumns(const RowPair& rows, const RowPair& small_rows, const RowOutput& out) {
     // Interior columns need no lane masking: every searched disparity fits.
     const int first_full = std::max(r, dmax + r);                  // jlo == 0
     const int last_full = std::min(W - 1 - r, W - 1 - r + (dmax - (D - 1)));  // jhi == D - 1
     const bool padded = D != Dp;
     for (int x = r; x <= W - 1 - r; ++x) {
       if (!padded && x >= first_full && x <= last_full) {
-        matchPixel<kSlide, false>(x, rows, out);
+        matchPixel<kSlide, false, kSmall>(x, rows, small_rows, out);
       } else {
-        matchPixel<kSlide, true>(x, rows, out);
+        matchPixel<kSlide, true, kSmall>(x, rows, small_rows, out);
       }
     }
   }
@@ -259,10 +321,12 @@ struct StripeMatcher {
     MatchingEvidence& e = *a.out;
     const RowOutput out{e.disparity.ptr<int16_t>(y), e.best_disparity.ptr<int16_t>(y),
                         e.best_cost.ptr<int32_t>(y), e.second_disparity.ptr<int16_t>(y),
-                        e.second_cost.ptr<int32_t>(y), e.right_disparity.ptr<int16_t>(y)};
-    RowPair rows{};
+                        e.second_cost.ptr<int32_t>(y), e.right_disparity.ptr<int16_t>(y),
+                        a.small_window ? e.small_window_disparity.ptr<int16_t>(y) : nullptr};
+    RowPair rows{}, small_rows{};
     if (slide) {
       rows = {a.left->ptr<Pixel>(y + r), a.left->ptr<Pixel>(y - r - 1), rightRow(y + r), rightRow(y - r - 1)};
+      small_rows = {a.left->ptr<Pixel>(y + r - 1), a.left->ptr<Pixel>(y - r), rightRow(y + r - 1), rightRow(y - r)};
     }
     const V vmax = Ops::all(Ops::kMax);
     for (int i = 0; i + L <= right_length; i += L) cv::v_store(right_cost + i, vmax);
@@ -274,7 +338,7 @@ struct StripeMatcher {
         Lane* cs = column_sums + static_cast<size_t>(x) * Dp;
         V c0, c1;
         if (slide) {
-          slideColumn(rows, x, j, cs, &c0, &c1);
+          slideColumn(columnPixels(rows, x), rows, x, j, cs, &c0, &c1);
         } else {
           c0 = cv::vx_load(cs + j);
           c1 = cv::vx_load(cs + j + L);
@@ -285,12 +349,38 @@ struct StripeMatcher {
       cv::v_store(window_sums + j, w0);
       cv::v_store(window_sums + j + L, w1);
     }
+    // Small window: the virtual centre column r - 1 covers columns 0 .. 2r - 2.
+    if (a.small_window) {
+      for (int j = 0; j < Dp; j += 2 * L) {
+        V w0 = Ops::all(0), w1 = Ops::all(0);
+        for (int x = 0; x <= 2 * r - 2; ++x) {
+          Lane* cs = small_column_sums + static_cast<size_t>(x) * Dp;
+          V c0, c1;
+          if (slide) {
+            slideColumn(columnPixels(small_rows, x), small_rows, x, j, cs, &c0, &c1);
+          } else {
+            c0 = cv::vx_load(cs + j);
+            c1 = cv::vx_load(cs + j + L);
+          }
+          w0 = Ops::add(w0, c0);
+          w1 = Ops::add(w1, c1);
+        }
+        cv::v_store(small_window_sums + j, w0);
+        cv::v_store(small_window_sums + j + L, w1);
+      }
+    }
     for (int x = 0; x < r; ++x) writeInvalid(out, x);
     for (int x = W - r; x < W; ++x) writeInvalid(out, x);
     if (slide) {
-      matchColumns<true>(rows, out);
+      if (a.small_window) {
+        matchColumns<true, true>(rows, small_rows, out);
+      } else {
+        matchColumns<true, false>(rows, small_rows, out);
+      }
+    } else if (a.small_window) {
+      matchColumns<false, true>(rows, small_rows, out);
     } else {
-      matchColumns<false>(rows, out);
+      matchColumns<false, false>(rows, small_rows, out);
     }
 
     int xr = 0;
@@ -312,6 +402,7 @@ struct StripeMatcher {
   }
 
   static void writeInvalid(const RowOutput& out, int x) {
+    if (out.small) out.small[x] = kInvalidDisparity16;
     out.disparity[x] = kInvalidDisparity16;
     out.best[x] = kInvalidDisparity16;
     out.cost[x] = kMaxCost;
@@ -320,7 +411,8 @@ struct StripeMatcher {
   }
 
   void run() {
-    initColumns(a.y_begin);
+    initColumns(column_sums, a.y_begin - r, a.y_begin + r);
+    if (a.small_window) initColumns(small_column_sums, a.y_begin - r + 1, a.y_begin + r - 1);
     for (int y = a.y_begin; y < a.y_end; ++y) matchRow(y, y > a.y_begin);
   }
 };
