@@ -99,6 +99,13 @@ endif()
 install(TARGETS embedded_stereo_core embedded_stereo_backends embedded_stereo_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+foreach(lib embedded_stereo_nodelets embedded_stereo_backend_plugins embedded_stereo_tools)
+  if(TARGET ${lib})
+    install(TARGETS ${lib}
+      ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+      LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  endif()
+endforeach()
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml backend_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -106,6 +113,8 @@ install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # ---- tests: every test/<layer>/*_test.cpp is a gtest; every test/rostest/*.test a rostest ---
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  find_package(std_srvs REQUIRED)  # rosbag play's pause service, used by the rostest nodes
+  include_directories(${std_srvs_INCLUDE_DIRS})
   set(TEST_DEFS EMBEDDED_STEREO_SHARED_DATA="${EMBEDDED_STEREO_SHARED_DATA}"
                 EMBEDDED_STEREO_SOURCE_DIR="${EMBEDDED_STEREO_REAL_SOURCE_DIR}")
   file(GLOB TEST_SUPPORT ${PROJECT_SOURCE_DIR}/test/support/*.cpp)

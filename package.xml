@@ -36,6 +36,7 @@
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>std_srvs</test_depend>
   <test_depend>gtest</test_depend>
 
   <export>

@@ -1,0 +1,28 @@
+// MatchingEvidence <-> embedded_stereo/Matching message (the `matching` topic between the
+// disparity and confidence_filter nodelets).
+#pragma once
+
+#include <sensor_msgs/CameraInfo.h>
+#include <std_msgs/Header.h>
+
+#include "embedded_stereo/Matching.h"
+#include "embedded_stereo/core/matching_evidence.h"
+#include "embedded_stereo/core/status.h"
+
+namespace embedded_stereo {
+
+// Fills `message` from `evidence` (planes copied; optional planes empty when not computed),
+// with the header, the calibration of the pair and the backend's compute time (ms).
+void toMatchingMessage(const MatchingEvidence& evidence, const std_msgs::Header& header,
+                       const sensor_msgs::CameraInfo& left_info,
+                       const sensor_msgs::CameraInfo& right_info, float compute_time_ms,
+                       Matching* message);
+
+// Makes `evidence` view the planes of `message` WITHOUT copying: the planes are cv::Mat
+// headers into message's image data, so `message` must outlive `evidence`'s use and the
+// evidence must not be written to. Checks every plane (encoding, size equal to the
+// disparity plane, step, data size), subpixel_scale == kSubpixelScale and the parameters
+// (window_size odd >= 1, disparity_range >= 1). On error `evidence` is left unchanged.
+Status viewMatchingMessage(const Matching& message, MatchingEvidence* evidence);
+
+}  // namespace embedded_stereo

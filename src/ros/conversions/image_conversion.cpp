@@ -1,0 +1,89 @@
+#include "embedded_stereo/ros/image_conversion.h"
+
+#include <cstring>
+
+namespace embedded_stereo {
+namespace {
+
+bool hostIsBigEndian() {
+  const uint16_t one = 1;
+  uint8_t first;
+  std::memcpy(&first, &one, 1);
+  return first == 0;
+}
+
+// Checks the layout of `image` for elements of `cv_type` and makes the header.
+Status makeView(const sensor_msgs::Image& image, int cv_type, const std::string& what,
+                cv::Mat* view) {
+  const size_t element = CV_ELEM_SIZE(cv_type);
+  const size_t row_bytes = static_cast<size_t>(image.width) * element;
+  if (image.width == 0 || image.height == 0) {
+    return Status::Error(what + " is empty (" + std::to_string(image.width) + "x" +
+                         std::to_string(image.height) + ")");
+  }
+  if (image.step < row_bytes) {
+    return Status::Error(what + " has step " + std::to_string(image.step) + " < width * " +
+                         std::to_string(element) + " bytes");
+  }
+  if (image.step % CV_ELEM_SIZE1(cv_type) != 0) {
+    return Status::Error(what + " has step " + std::to_string(image.step) +
+                         " that is not a multiple of its channel size");
+  }
+  if (image.data.size() < static_cast<size_t>(image.step) * image.height) {
+    return Status::Error(what + " has " + std::to_string(image.data.size()) +
+                         " bytes of data, less than step * height = " +
+                         std::to_string(static_cast<size_t>(image.step) * image.height));
+  }
+  if (element > 1 && (image.is_bigendian != 0) != hostIsBigEndian()) {
+    return Status::Error(what + " has a byte order different from this machine's");
+  }
+  *view = cv::Mat(static_cast<int>(image.height), static_cast<int>(image.width), cv_type,
+                  const_cast<uint8_t*>(image.data.data()), image.step);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status pixelEncodingFromName(const std::string& encoding, PixelEncoding* out) {
+  return parseEncoding(encoding, out);
+}
+
+Status viewImage(const sensor_msgs::Image& image, cv::Mat* view, PixelEncoding* encoding) {
+  PixelEncoding parsed;
+  Status status = pixelEncodingFromName(image.encoding, &parsed);
+  if (!status) return status;
+  status = makeView(image, cvType(parsed), "image (" + image.encoding + ")", view);
+  if (!status) return status;
+  *encoding = parsed;
+  return Status::Ok();
+}
+
+Status viewImageAs(const sensor_msgs::Image& image, const std::string& encoding, int cv_type,
+                   bool allow_empty, const std::string& what, cv::Mat* view) {
+  if (allow_empty && (image.width == 0 || image.height == 0)) {
+    *view = cv::Mat();
+    return Status::Ok();
+  }
+  if (image.encoding != encoding) {
+    return Status::Error(what + " has encoding '" + image.encoding + "', expected '" +
+                         encoding + "'");
+  }
+  return makeView(image, cv_type, what, view);
+}
+
+void toImageMessage(const cv::Mat& mat, const std::string& encoding,
+                    const std_msgs::Header& header, sensor_msgs::Image* image) {
+  image->header = header;
+  image->encoding = encoding;
+  image->is_bigendian = hostIsBigEndian() ? 1 : 0;
+  image->height = static_cast<uint32_t>(mat.rows);
+  image->width = static_cast<uint32_t>(mat.cols);
+  const size_t row_bytes = static_cast<size_t>(mat.cols) * mat.elemSize();
+  image->step = static_cast<uint32_t>(row_bytes);
+  image->data.resize(row_bytes * mat.rows);
+  for (int y = 0; y < mat.rows; ++y) {
+    std::memcpy(image->data.data() + y * row_bytes, mat.ptr(y), row_bytes);
+  }
+}
+
+}  // namespace embedded_stereo

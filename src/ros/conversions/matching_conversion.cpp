@@ -1,0 +1,94 @@
+#include "embedded_stereo/ros/matching_conversion.h"
+
+#include "embedded_stereo/core/disparity.h"
+#include "embedded_stereo/ros/image_conversion.h"
+
+namespace embedded_stereo {
+namespace {
+
+// One evidence plane of the message: where it is, its encoding and OpenCV type.
+struct PlaneLayout {
+  const char* name;
+  sensor_msgs::Image Matching::*message_plane;
+  cv::Mat MatchingEvidence::*evidence_plane;
+  const char* encoding;
+  int cv_type;
+  bool optional;
+};
+
+const PlaneLayout kPlanes[] = {
+    {"disparity", &Matching::disparity, &MatchingEvidence::disparity, "16SC1", CV_16SC1, false},
+    {"best_disparity", &Matching::best_disparity, &MatchingEvidence::best_disparity, "16SC1",
+     CV_16SC1, false},
+    {"best_cost", &Matching::best_cost, &MatchingEvidence::best_cost, "32SC1", CV_32SC1, false},
+    {"second_disparity", &Matching::second_disparity, &MatchingEvidence::second_disparity,
+     "16SC1", CV_16SC1, false},
+    {"second_cost", &Matching::second_cost, &MatchingEvidence::second_cost, "32SC1", CV_32SC1,
+     false},
+    {"right_disparity", &Matching::right_disparity, &MatchingEvidence::right_disparity, "16SC1",
+     CV_16SC1, false},
+    {"small_window_disparity", &Matching::small_window_disparity,
+     &MatchingEvidence::small_window_disparity, "16SC1", CV_16SC1, true},
+    {"texture", &Matching::texture, &MatchingEvidence::texture, "32FC1", CV_32FC1, true},
+};
+
+}  // namespace
+
+void toMatchingMessage(const MatchingEvidence& evidence, const std_msgs::Header& header,
+                       const sensor_msgs::CameraInfo& left_info,
+                       const sensor_msgs::CameraInfo& right_info, float compute_time_ms,
+                       Matching* message) {
+  message->header = header;
+  for (const PlaneLayout& plane : kPlanes) {
+    toImageMessage(evidence.*(plane.evidence_plane), plane.encoding, header,
+                   &(message->*(plane.message_plane)));
+  }
+  message->subpixel_scale = kSubpixelScale;
+  message->min_disparity = evidence.min_disparity;
+  message->disparity_range = evidence.disparity_range;
+  message->window_size = evidence.window_size;
+  message->subpixel = evidence.subpixel;
+  message->left_info = left_info;
+  message->right_info = right_info;
+  message->backend = evidence.backend;
+  message->compute_time_ms = compute_time_ms;
+}
+
+Status viewMatchingMessage(const Matching& message, MatchingEvidence* evidence) {
+  if (message.subpixel_scale != kSubpixelScale) {
+    return Status::Error("matching has subpixel_scale " + std::to_string(message.subpixel_scale) +
+                         ", expected " + std::to_string(kSubpixelScale));
+  }
+  if (message.window_size < 1 || message.window_size % 2 == 0) {
+    return Status::Error("matching has window_size " + std::to_string(message.window_size) +
+                         ", expected an odd size >= 1");
+  }
+  if (message.disparity_range < 1) {
+    return Status::Error("matching has disparity_range " +
+                         std::to_string(message.disparity_range) + ", expected >= 1");
+  }
+  cv::Mat views[sizeof(kPlanes) / sizeof(kPlanes[0])];
+  int index = 0;
+  for (const PlaneLayout& plane : kPlanes) {
+    cv::Mat& view = views[index++];
+    Status status = viewImageAs(message.*(plane.message_plane), plane.encoding, plane.cv_type,
+                                plane.optional, std::string("matching.") + plane.name, &view);
+    if (!status) return status;
+    if (!view.empty() && view.size() != views[0].size()) {
+      return Status::Error(std::string("matching.") + plane.name + " is " +
+                           std::to_string(view.cols) + "x" + std::to_string(view.rows) +
+                           " but matching.disparity is " + std::to_string(views[0].cols) + "x" +
+                           std::to_string(views[0].rows));
+    }
+  }
+  index = 0;
+  for (const PlaneLayout& plane : kPlanes) evidence->*(plane.evidence_plane) = views[index++];
+  evidence->min_disparity = message.min_disparity;
+  evidence->disparity_range = message.disparity_range;
+  evidence->window_size = message.window_size;
+  evidence->subpixel = message.subpixel;
+  evidence->backend = message.backend;
+  return Status::Ok();
+}
+
+}  // namespace embedded_stereo

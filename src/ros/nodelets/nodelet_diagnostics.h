@@ -1,0 +1,44 @@
+// Diagnostics shared by the embedded_stereo nodelets (diagnostic_updater on /diagnostics):
+// output rate, compute time and rejected inputs with the last reason.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/update_functions.h>
+#include <ros/ros.h>
+
+namespace embedded_stereo {
+
+class NodeletDiagnostics {
+ public:
+  // `name` is the nodelet's name. Rate bounds (Hz) come from the private parameters
+  // diagnostic_min_rate (default 1) and diagnostic_max_rate (default 1000).
+  void init(ros::NodeHandle& nh, ros::NodeHandle& private_nh, const std::string& name);
+
+  // One output frame published.
+  void outputPublished();
+  // Compute time of one frame, milliseconds.
+  void computeTime(double ms);
+  // One input frame rejected (bad input), with the reason.
+  void rejected(const std::string& reason);
+
+ private:
+  void report(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  double min_rate_ = 1.0;
+  double max_rate_ = 1000.0;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::unique_ptr<diagnostic_updater::FrequencyStatus> rate_;
+  ros::Timer timer_;
+
+  std::mutex mutex_;
+  double last_ms_ = 0.0, total_ms_ = 0.0, max_ms_ = 0.0;
+  long frames_ = 0;
+  long rejected_ = 0, rejected_reported_ = 0;
+  std::string last_rejection_;
+};
+
+}  // namespace embedded_stereo
