@@ -1,0 +1,121 @@
+<!-- The embedded_stereo nodelet chain in one nodelet manager, topic-compatible with
+     stereo_image_proc. In namespace $(arg namespace):
+       left|right/image_raw + left|right/camera_info
+         -> rectify -> left|right/image_rect, left|right/image_rect_color
+         -> disparity -> disparity_raw, matching
+         -> confidence_filter -> disparity, confidence, statistics
+         -> point_cloud -> points2, depth
+     Parameters: `config` (flat YAML of matching and confidence parameters, as
+     config/default.yaml and `stereo_match` with its config option) is loaded into the private namespaces of
+     the disparity and confidence_filter nodelets; each parameter arg left at "" keeps the
+     YAML's value, any other value overrides it.
+     Example: roslaunch embedded_stereo pipeline.launch disparity_range:=128 window_size:=7 -->
+<launch>
+  <arg name="namespace" default="stereo"/>
+  <arg name="manager" default="stereo_nodelet_manager"/>
+  <!-- false: load the nodelets into a manager started elsewhere (named `manager`). -->
+  <arg name="start_manager" default="true"/>
+  <arg name="manager_output" default="screen"/>
+  <arg name="config" default="$(find embedded_stereo)/config/default.yaml"/>
+  <!-- rectify: calibrated (undistort + rectify from camera_info, as image_proc) or none
+       (zero-copy pass-through for already rectified input). -->
+  <arg name="rectify_mode" default="calibrated"/>
+  <!-- Synchronisation of the disparity and point_cloud inputs (nodelet defaults if ""). -->
+  <arg name="approximate_sync" default=""/>
+  <arg name="queue_size" default=""/>
+  <arg name="sync_tolerance" default=""/>
+  <!-- Matching backend plugin, e.g. embedded_stereo/cpu (nodelet default if ""). -->
+  <arg name="backend" default=""/>
+  <!-- REP 118 depth: 32FC1 (metres, NaN invalid) or 16UC1 (millimetres, 0 invalid). -->
+  <arg name="depth_encoding" default=""/>
+
+  <!-- Matcher parameters (disparity nodelet); "" = the value in `config`. -->
+  <arg name="window_size" default=""/>
+  <arg name="min_disparity" default=""/>
+  <arg name="disparity_range" default=""/>
+  <arg name="prefilter" default=""/>
+  <arg name="prefilter_cap" default=""/>
+  <arg name="subpixel" default=""/>
+  <arg name="threads" default=""/>
+  <arg name="evidence_small_window" default=""/>
+  <arg name="evidence_texture" default=""/>
+  <!-- Confidence parameters (confidence_filter nodelet); "" = the value in `config`. -->
+  <arg name="left_right_check" default=""/>
+  <arg name="left_right_max_diff" default=""/>
+  <arg name="uniqueness_check" default=""/>
+  <arg name="uniqueness_ratio" default=""/>
+  <arg name="cost_threshold_check" default=""/>
+  <arg name="cost_low" default=""/>
+  <arg name="cost_high" default=""/>
+  <arg name="multi_window_check" default=""/>
+  <arg name="multi_window_max_diff" default=""/>
+  <arg name="second_best_check" default=""/>
+  <arg name="second_best_max_distance" default=""/>
+  <arg name="texture_check" default=""/>
+  <arg name="texture_threshold" default=""/>
+  <arg name="speckle_check" default=""/>
+  <arg name="speckle_size" default=""/>
+  <arg name="speckle_range" default=""/>
+  <arg name="min_confidence" default=""/>
+  <arg name="fill" default=""/>
+  <arg name="fill_window_size" default=""/>
+
+  <group ns="$(arg namespace)">
+    <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"
+          args="manager" output="$(arg manager_output)"/>
+
+    <node pkg="nodelet" type="nodelet" name="rectify"
+          args="load embedded_stereo/rectify $(arg manager)">
+      <param name="mode" value="$(arg rectify_mode)"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="disparity"
+          args="load embedded_stereo/disparity $(arg manager)">
+      <rosparam command="load" file="$(arg config)"/>
+      <param if="$(eval arg('approximate_sync') != '')" name="approximate_sync" value="$(arg approximate_sync)"/>
+      <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)"/>
+      <param if="$(eval arg('sync_tolerance') != '')" name="sync_tolerance" value="$(arg sync_tolerance)"/>
+      <param if="$(eval arg('backend') != '')" name="backend" value="$(arg backend)"/>
+      <param if="$(eval arg('window_size') != '')" name="window_size" value="$(arg window_size)"/>
+      <param if="$(eval arg('min_disparity') != '')" name="min_disparity" value="$(arg min_disparity)"/>
+      <param if="$(eval arg('disparity_range') != '')" name="disparity_range" value="$(arg disparity_range)"/>
+      <param if="$(eval arg('prefilter') != '')" name="prefilter" value="$(arg prefilter)"/>
+      <param if="$(eval arg('prefilter_cap') != '')" name="prefilter_cap" value="$(arg prefilter_cap)"/>
+      <param if="$(eval arg('subpixel') != '')" name="subpixel" value="$(arg subpixel)"/>
+      <param if="$(eval arg('threads') != '')" name="threads" value="$(arg threads)"/>
+      <param if="$(eval arg('evidence_small_window') != '')" name="evidence_small_window" value="$(arg evidence_small_window)"/>
+      <param if="$(eval arg('evidence_texture') != '')" name="evidence_texture" value="$(arg evidence_texture)"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="confidence_filter"
+          args="load embedded_stereo/confidence_filter $(arg manager)">
+      <rosparam command="load" file="$(arg config)"/>
+      <param if="$(eval arg('left_right_check') != '')" name="left_right_check" value="$(arg left_right_check)"/>
+      <param if="$(eval arg('left_right_max_diff') != '')" name="left_right_max_diff" value="$(arg left_right_max_diff)"/>
+      <param if="$(eval arg('uniqueness_check') != '')" name="uniqueness_check" value="$(arg uniqueness_check)"/>
+      <param if="$(eval arg('uniqueness_ratio') != '')" name="uniqueness_ratio" value="$(arg uniqueness_ratio)"/>
+      <param if="$(eval arg('cost_threshold_check') != '')" name="cost_threshold_check" value="$(arg cost_threshold_check)"/>
+      <param if="$(eval arg('cost_low') != '')" name="cost_low" value="$(arg cost_low)"/>
+      <param if="$(eval arg('cost_high') != '')" name="cost_high" value="$(arg cost_high)"/>
+      <param if="$(eval arg('multi_window_check') != '')" name="multi_window_check" value="$(arg multi_window_check)"/>
+      <param if="$(eval arg('multi_window_max_diff') != '')" name="multi_window_max_diff" value="$(arg multi_window_max_diff)"/>
+      <param if="$(eval arg('second_best_check') != '')" name="second_best_check" value="$(arg second_best_check)"/>
+      <param if="$(eval arg('second_best_max_distance') != '')" name="second_best_max_distance" value="$(arg second_best_max_distance)"/>
+      <param if="$(eval arg('texture_check') != '')" name="texture_check" value="$(arg texture_check)"/>
+      <param if="$(eval arg('texture_threshold') != '')" name="texture_threshold" value="$(arg texture_threshold)"/>
+      <param if="$(eval arg('speckle_check') != '')" name="speckle_check" value="$(arg speckle_check)"/>
+      <param if="$(eval arg('speckle_size') != '')" name="speckle_size" value="$(arg speckle_size)"/>
+      <param if="$(eval arg('speckle_range') != '')" name="speckle_range" value="$(arg speckle_range)"/>
+      <param if="$(eval arg('min_confidence') != '')" name="min_confidence" value="$(arg min_confidence)"/>
+      <param if="$(eval arg('fill') != '')" name="fill" value="$(arg fill)"/>
+      <param if="$(eval arg('fill_window_size') != '')" name="fill_window_size" value="$(arg fill_window_size)"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="point_cloud"
+          args="load embedded_stereo/point_cloud $(arg manager)">
+      <param if="$(eval arg('approximate_sync') != '')" name="approximate_sync" value="$(arg approximate_sync)"/>
+      <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)"/>
+      <param if="$(eval arg('depth_encoding') != '')" name="depth_encoding" value="$(arg depth_encoding)"/>
+    </node>
+  </group>
+</launch>

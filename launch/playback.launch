@@ -1,0 +1,118 @@
+<!-- Plays a stereo bag (topics /$(arg namespace)/left|right/image_raw and camera_info, as
+     make_stereo_bag writes them) into launch/pipeline.launch.
+       roslaunch embedded_stereo playback.launch bag:=/path/to/stereo.bag [rviz:=true]
+     Every pipeline.launch argument can be given here too (e.g. disparity_range:=128). -->
+<launch>
+  <arg name="bag"/>
+  <arg name="namespace" default="stereo"/>
+  <!-- rosbag play (node name "player"): speed factor, loop forever, publish /clock (and set
+       /use_sim_time), wait for a subscriber on every topic before playing, seconds to wait
+       after advertising. -->
+  <arg name="rate" default="1.0"/>
+  <arg name="loop" default="false"/>
+  <arg name="clock" default="false"/>
+  <arg name="wait_for_subscribers" default="false"/>
+  <arg name="delay" default="1.0"/>
+  <!-- Start paused (resume with the /player/pause_playback service or the space key). -->
+  <arg name="pause" default="false"/>
+  <!-- rviz with config/stereo.rviz (points2 and the images); fixed frame = the left camera's
+       frame_id in the bag (make_stereo_bag's default: stereo_left_optical). -->
+  <arg name="rviz" default="false"/>
+  <arg name="fixed_frame" default="stereo_left_optical"/>
+
+  <!-- pipeline.launch arguments, passed through unchanged. -->
+  <arg name="start_manager" default="true"/>
+  <arg name="manager" default="stereo_nodelet_manager"/>
+  <arg name="config" default="$(find embedded_stereo)/config/default.yaml"/>
+  <arg name="rectify_mode" default="calibrated"/>
+  <arg name="approximate_sync" default=""/>
+  <arg name="queue_size" default=""/>
+  <arg name="sync_tolerance" default=""/>
+  <arg name="backend" default=""/>
+  <arg name="depth_encoding" default=""/>
+  <arg name="window_size" default=""/>
+  <arg name="min_disparity" default=""/>
+  <arg name="disparity_range" default=""/>
+  <arg name="prefilter" default=""/>
+  <arg name="prefilter_cap" default=""/>
+  <arg name="subpixel" default=""/>
+  <arg name="threads" default=""/>
+  <arg name="evidence_small_window" default=""/>
+  <arg name="evidence_texture" default=""/>
+  <arg name="left_right_check" default=""/>
+  <arg name="left_right_max_diff" default=""/>
+  <arg name="uniqueness_check" default=""/>
+  <arg name="uniqueness_ratio" default=""/>
+  <arg name="cost_threshold_check" default=""/>
+  <arg name="cost_low" default=""/>
+  <arg name="cost_high" default=""/>
+  <arg name="multi_window_check" default=""/>
+  <arg name="multi_window_max_diff" default=""/>
+  <arg name="second_best_check" default=""/>
+  <arg name="second_best_max_distance" default=""/>
+  <arg name="texture_check" default=""/>
+  <arg name="texture_threshold" default=""/>
+  <arg name="speckle_check" default=""/>
+  <arg name="speckle_size" default=""/>
+  <arg name="speckle_range" default=""/>
+  <arg name="min_confidence" default=""/>
+  <arg name="fill" default=""/>
+  <arg name="fill_window_size" default=""/>
+
+  <param if="$(arg clock)" name="/use_sim_time" value="true"/>
+
+  <include file="$(find embedded_stereo)/launch/pipeline.launch">
+    <arg name="namespace" value="$(arg namespace)"/>
+    <arg name="start_manager" value="$(arg start_manager)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="config" value="$(arg config)"/>
+    <arg name="rectify_mode" value="$(arg rectify_mode)"/>
+    <arg name="approximate_sync" value="$(arg approximate_sync)"/>
+    <arg name="queue_size" value="$(arg queue_size)"/>
+    <arg name="sync_tolerance" value="$(arg sync_tolerance)"/>
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="depth_encoding" value="$(arg depth_encoding)"/>
+    <arg name="window_size" value="$(arg window_size)"/>
+    <arg name="min_disparity" value="$(arg min_disparity)"/>
+    <arg name="disparity_range" value="$(arg disparity_range)"/>
+    <arg name="prefilter" value="$(arg prefilter)"/>
+    <arg name="prefilter_cap" value="$(arg prefilter_cap)"/>
+    <arg name="subpixel" value="$(arg subpixel)"/>
+    <arg name="threads" value="$(arg threads)"/>
+    <arg name="evidence_small_window" value="$(arg evidence_small_window)"/>
+    <arg name="evidence_texture" value="$(arg evidence_texture)"/>
+    <arg name="left_right_check" value="$(arg left_right_check)"/>
+    <arg name="left_right_max_diff" value="$(arg left_right_max_diff)"/>
+    <arg name="uniqueness_check" value="$(arg uniqueness_check)"/>
+    <arg name="uniqueness_ratio" value="$(arg uniqueness_ratio)"/>
+    <arg name="cost_threshold_check" value="$(arg cost_threshold_check)"/>
+    <arg name="cost_low" value="$(arg cost_low)"/>
+    <arg name="cost_high" value="$(arg cost_high)"/>
+    <arg name="multi_window_check" value="$(arg multi_window_check)"/>
+    <arg name="multi_window_max_diff" value="$(arg multi_window_max_diff)"/>
+    <arg name="second_best_check" value="$(arg second_best_check)"/>
+    <arg name="second_best_max_distance" value="$(arg second_best_max_distance)"/>
+    <arg name="texture_check" value="$(arg texture_check)"/>
+    <arg name="texture_threshold" value="$(arg texture_threshold)"/>
+    <arg name="speckle_check" value="$(arg speckle_check)"/>
+    <arg name="speckle_size" value="$(arg speckle_size)"/>
+    <arg name="speckle_range" value="$(arg speckle_range)"/>
+    <arg name="min_confidence" value="$(arg min_confidence)"/>
+    <arg name="fill" value="$(arg fill)"/>
+    <arg name="fill_window_size" value="$(arg fill_window_size)"/>
+  </include>
+
+  <arg if="$(arg loop)" name="loop_flag" value="--loop"/>
+  <arg unless="$(arg loop)" name="loop_flag" value=""/>
+  <arg if="$(arg clock)" name="clock_flag" value="--clock"/>
+  <arg unless="$(arg clock)" name="clock_flag" value=""/>
+  <arg if="$(arg wait_for_subscribers)" name="wait_flag" value="--wait-for-subscribers"/>
+  <arg unless="$(arg wait_for_subscribers)" name="wait_flag" value=""/>
+  <arg if="$(arg pause)" name="pause_flag" value="--pause"/>
+  <arg unless="$(arg pause)" name="pause_flag" value=""/>
+  <node pkg="rosbag" type="play" name="player" output="screen"
+        args="--quiet --rate=$(arg rate) --delay=$(arg delay) $(arg loop_flag) $(arg clock_flag) $(arg wait_flag) $(arg pause_flag) $(arg bag)"/>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find embedded_stereo)/config/stereo.rviz -f $(arg fixed_frame)"/>
+</launch>

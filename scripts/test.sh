@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds, runs every gtest and rostest of embedded_stereo
+# (catkin_make run_tests), then counts the test cases in the result XMLs, prints each failure
+# and ends with the line "N passed, N failed, N skipped". Exits non-zero if a test failed,
+# if the build failed or if no test ran.
+#   scripts/test.sh
+set -euo pipefail
+export PATH=/usr/bin:$PATH
+export ROS_HOSTNAME=localhost
+
+REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+WS="${EMBEDDED_STEREO_WS:-$REPO/.build_ws}"
+export EMBEDDED_STEREO_WS="$WS"
+RESULTS="$WS/build/test_results"
+# ROS logs of the test runs (rostest masters and nodes) stay in the workspace.
+export ROS_HOME="${ROS_HOME:-$WS/ros_home}"
+
+bash "$REPO/scripts/install_deps.sh"
+
+echo "== build (workspace $WS)"
+if ! bash "$REPO/scripts/build.sh" all tests; then
+  echo "test.sh: the build failed"
+  echo "0 passed, 1 failed"
+  exit 1
+fi
+
+echo "== run tests"
+rm -rf "$RESULTS"
+# One test at a time (-j1): rostests start their own masters. run_tests does not stop on a
+# failing test; the counts below come from the result files it leaves.
+set +e
+EMBEDDED_STEREO_FORCE_CMAKE=0 EMBEDDED_STEREO_JOBS=1 \
+  timeout --kill-after=60 4200 bash "$REPO/scripts/build.sh" run_tests </dev/null
+run_status=$?
+set -e
+if [[ $run_status -ne 0 ]]; then
+  echo "test.sh: catkin_make run_tests exited with $run_status"
+fi
+
+echo "== results ($RESULTS)"
+/usr/bin/python3 - "$RESULTS" "$run_status" <<'PYTHON'
+import glob
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+results, run_status = sys.argv[1], int(sys.argv[2])
+passed = failed = skipped = 0
+files = sorted(glob.glob(os.path.join(results, "**", "*.xml"), recursive=True))
+# gtest-*.xml: one per gtest binary. A rostest leaves rosunit-*.xml (the cases of its test
+# node) and rostest-*.xml (one case per <test> of the launch file: did the node run and pass),
+# so each rostest counts its node's cases plus one.
+for path in files:
+    name = os.path.relpath(path, results)
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as error:
+        failed += 1
+        print(f"FAILED {name}: unreadable result file ({error})")
+        continue
+    for case in root.iter("testcase"):
+        case_name = f"{case.get('classname', '')}.{case.get('name', '')}".strip(".")
+        problems = case.findall("failure") + case.findall("error")
+        if problems:
+            failed += 1
+            text = (problems[0].get("message") or "") + "\n" + (problems[0].text or "")
+            print(f"FAILED {name}: {case_name}\n    " + text.strip()[:3000].replace("\n", "\n    "))
+        elif (case.find("skipped") is not None or case.get("status") == "notrun"
+              or case.get("result") == "skipped"):
+            skipped += 1
+        else:
+            passed += 1
+print(f"{len(files)} result files")
+if run_status != 0 and failed == 0:
+    failed += 1
+    print("FAILED catkin_make run_tests itself (see above)")
+print(f"{passed} passed, {failed} failed, {skipped} skipped")
+sys.exit(1 if failed or passed == 0 else 0)
+PYTHON

@@ -1,0 +1,236 @@
+// stereo_match: flags -> StereoOptions -> CpuBackend + ConfidenceFilter -> disparity file.
+#include "embedded_stereo/tools/stereo_match.h"
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "embedded_stereo/backends/cpu_backend.h"
+#include "embedded_stereo/core/confidence_filter.h"
+#include "embedded_stereo/core/grey_image.h"
+#include "embedded_stereo/core/sad_matcher.h"
+#include "embedded_stereo/tools/disparity_file.h"
+#include "embedded_stereo/tools/stereo_options.h"
+
+namespace embedded_stereo {
+namespace tools {
+namespace {
+
+struct StereoMatchArguments {
+  std::string left, right, output;
+  int repeat = 0;  // 0: a single run, no timing line
+  bool help = false;
+  bool print_config = false;  // print the effective options as YAML instead of matching
+  StereoOptions options;
+};
+
+// Flags of the tool itself (besides one flag per option of the table).
+bool takesValue(const std::string& flag) {
+  return flag == "left" || flag == "right" || flag == "output" || flag == "config" ||
+         flag == "repeat";
+}
+
+// Parses argv in order: --config loads its YAML where it stands and --raw switches off what
+// it names where it stands, so later flags override both.
+Status parseArguments(int argc, const char* const* argv, StereoMatchArguments* args) {
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      args->help = true;
+      return Status::Ok();
+    }
+    if (arg.rfind("--", 0) != 0) return Status::Error("unexpected argument '" + arg + "'");
+    std::string flag = arg.substr(2), value;
+    bool has_value = false;
+    const auto eq = flag.find('=');
+    if (eq != std::string::npos) {
+      value = flag.substr(eq + 1);
+      flag = flag.substr(0, eq);
+      has_value = true;
+    }
+    if (flag == "raw") {
+      if (has_value) return Status::Error("--raw takes no value");
+      setRawMatching(&args->options);
+      continue;
+    }
+    if (flag == "print-config") {
+      if (has_value) return Status::Error("--print-config takes no value");
+      args->print_config = true;
+      continue;
+    }
+    std::string parameter = flag;
+    std::replace(parameter.begin(), parameter.end(), '-', '_');
+    const OptionField* field = findOptionField(parameter);
+    if (!field && !takesValue(flag)) return Status::Error("unknown flag '--" + flag + "'");
+    if (!has_value) {
+      if (i + 1 >= argc) return Status::Error("--" + flag + " needs a value");
+      value = argv[++i];
+    }
+    if (field) {
+      const Status s = field->set(value, &args->options);
+      if (!s.ok()) return Status::Error("--" + flag + ": " + s.message());
+    } else if (flag == "left") {
+      args->left = value;
+    } else if (flag == "right") {
+      args->right = value;
+    } else if (flag == "output") {
+      args->output = value;
+    } else if (flag == "config") {
+      const Status s = loadOptionsYamlFile(value, &args->options);
+      if (!s.ok()) return s;
+    } else if (flag == "repeat") {
+      const Status s = parseInt("--repeat", value, &args->repeat);
+      if (!s.ok()) return s;
+      if (args->repeat < 1) return Status::Error("--repeat must be >= 1");
+    }
+  }
+  if (args->print_config) return validate(args->options);
+  if (args->left.empty() || args->right.empty()) {
+    return Status::Error("--left and --right are required");
+  }
+  if (!args->output.empty() && !isDisparityFileName(args->output)) {
+    return Status::Error("--output must end in .pfm or .png");
+  }
+  return validate(args->options);
+}
+
+// Reads an image file as it is stored and names its encoding.
+Status readImage(const std::string& path, cv::Mat* image, PixelEncoding* encoding) {
+  try {
+    *image = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    return Status::Error("cannot read image '" + path + "': " + e.what());
+  }
+  if (image->empty()) return Status::Error("cannot read image '" + path + "'");
+  switch (image->type()) {
+    case CV_8UC1: *encoding = PixelEncoding::kMono8; return Status::Ok();
+    case CV_16UC1: *encoding = PixelEncoding::kMono16; return Status::Ok();
+    case CV_8UC3: *encoding = PixelEncoding::kBgr8; return Status::Ok();
+    case CV_8UC4: *encoding = PixelEncoding::kBgra8; return Status::Ok();
+    default:
+      return Status::Error("image '" + path + "' has an unsupported pixel type (use 8-bit grey or "
+                           "colour, or 16-bit grey)");
+  }
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+std::string stereoMatchUsage() {
+  std::ostringstream u;
+  u << "usage: stereo_match --left FILE --right FILE [--output FILE.pfm|FILE.png] [options]\n"
+       "\n"
+       "Matches a rectified stereo pair with the CPU backend and the confidence filter.\n"
+       "  --left FILE, --right FILE  input images (8-bit grey or colour, 16-bit grey)\n"
+       "  --output FILE              .pfm: float disparity, invalid = inf;\n"
+       "                             .png: uint16 disparity x 256, invalid = 0\n"
+       "  --config FILE.yaml         options as in config/default.yaml (flags after it override it)\n"
+       "  --raw                      plain winner-take-all SAD: no prefilter, no subpixel, no checks\n"
+       "  --repeat N                 run N times and print 'median_ms: <value>'\n"
+       "  --print-config             print the effective options as YAML (no matching)\n"
+       "  -h, --help                 this text\n"
+       "Options (applied in the order given; booleans take true or false):\n";
+  const StereoOptions defaults;
+  for (const OptionField& f : optionFields()) {
+    std::string flag = "  --" + flagName(f.name) + " VALUE";
+    flag.resize(std::max<size_t>(flag.size() + 1, 37), ' ');
+    u << flag << f.help << " [" << f.get(defaults) << "]\n";
+  }
+  u << "Exit status: 0 ok, 1 the run failed (unreadable image, matching error), 2 bad arguments.\n";
+  return u.str();
+}
+
+int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  StereoMatchArguments args;
+  const Status parsed = parseArguments(argc, argv, &args);
+  if (args.help) {
+    out << stereoMatchUsage();
+    return kExitOk;
+  }
+  if (!parsed.ok()) {
+    err << "stereo_match: " << parsed.message() << "\n\n" << stereoMatchUsage();
+    return kExitBadUsage;
+  }
+  if (args.print_config) {
+    out << toYaml(args.options);
+    return kExitOk;
+  }
+
+  cv::Mat left, right, left_grey, right_grey;
+  PixelEncoding left_encoding, right_encoding;
+  for (const Status& s : {readImage(args.left, &left, &left_encoding),
+                          readImage(args.right, &right, &right_encoding)}) {
+    if (!s.ok()) {
+      err << "stereo_match: " << s.message() << "\n";
+      return kExitFailure;
+    }
+  }
+  for (const Status& s : {toGrey(left, left_encoding, &left_grey),
+                          toGrey(right, right_encoding, &right_grey)}) {
+    if (!s.ok()) {
+      err << "stereo_match: " << s.message() << "\n";
+      return kExitFailure;
+    }
+  }
+
+  CpuBackend backend;
+  ConfidenceFilter filter;
+  Status s = filter.setOptions(args.options.confidence);
+  if (s.ok()) s = backend.configure(args.options.matcher, filter.evidenceRequest());
+  if (!s.ok()) {
+    err << "stereo_match: " << s.message() << "\n";
+    return kExitBadUsage;
+  }
+
+  MatchingEvidence evidence;
+  cv::Mat disparity, confidence;
+  ConfidenceStatistics statistics;
+  std::vector<double> run_ms;
+  const int runs = std::max(1, args.repeat);
+  for (int run = 0; run < runs; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    s = backend.compute(left_grey, right_grey, &evidence);
+    if (s.ok()) s = filter.apply(evidence, &disparity, &confidence, &statistics);
+    const auto end = std::chrono::steady_clock::now();
+    if (!s.ok()) {
+      err << "stereo_match: " << s.message() << "\n";
+      return kExitFailure;
+    }
+    run_ms.push_back(std::chrono::duration<double, std::milli>(end - start).count());
+  }
+
+  out << "image: " << left.cols << "x" << left.rows << "\n";
+  out << "backend: " << backend.capabilities().name << " (simd " << SadMatcher::simdName() << ")\n";
+  out << "valid_fraction: "
+      << (statistics.pixels ? static_cast<double>(statistics.valid) / statistics.pixels : 0.0) << "\n";
+  for (const auto& rejection : statistics.rejected) {
+    out << "rejected_" << rejection.first << ": " << rejection.second << "\n";
+  }
+  if (args.repeat > 0) out << "median_ms: " << median(run_ms) << "\n";
+
+  if (!args.output.empty()) {
+    int unrepresentable = 0;
+    s = writeDisparityFile(args.output, disparity, &unrepresentable);
+    if (!s.ok()) {
+      err << "stereo_match: " << s.message() << "\n";
+      return kExitFailure;
+    }
+    if (unrepresentable > 0) {
+      err << "stereo_match: warning: " << unrepresentable
+          << " disparities outside (0, 256) pixels written as invalid (0) in the PNG; use .pfm\n";
+    }
+    out << "output: " << args.output << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace tools
+}  // namespace embedded_stereo

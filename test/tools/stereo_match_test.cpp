@@ -1,0 +1,194 @@
+// stereo_match end to end through runStereoMatch(): a textured pair with a known shift,
+// outputs in both formats, override order and the exit codes of bad arguments.
+#include "embedded_stereo/tools/stereo_match.h"
+
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "../support/test_data.h"
+#include "embedded_stereo/tools/disparity_file.h"
+#include "tool_test_support.h"
+
+namespace embedded_stereo {
+namespace tools {
+namespace {
+
+using tool_testing::runTool;
+using tool_testing::TemporaryFolder;
+using tool_testing::ToolRun;
+
+constexpr int kShift = 8;  // true disparity of the synthetic pair, pixels
+
+ToolRun stereoMatch(const std::vector<std::string>& arguments) {
+  return runTool(&runStereoMatch, "stereo_match", arguments);
+}
+
+class StereoMatchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // Right view = left view moved kShift pixels to the left: d = x_l - x_r = kShift.
+    const cv::Mat left = testing_support::randomImage(90, 141, CV_8UC1, 7);
+    cv::Mat right = testing_support::randomImage(90, 141, CV_8UC1, 8);
+    left.colRange(kShift, left.cols).copyTo(right.colRange(0, left.cols - kShift));
+    left_ = folder_.file("left.png");
+    right_ = folder_.file("right.png");
+    ASSERT_TRUE(cv::imwrite(left_, left));
+    ASSERT_TRUE(cv::imwrite(right_, right));
+  }
+
+  // Fraction of valid pixels equal to kShift (within `tolerance`) and of valid pixels, over
+  // the columns whose true match lies inside the right image with its window (x >= 20).
+  static void score(const cv::Mat& d, double tolerance, double* correct, double* valid) {
+    int n_valid = 0, n_correct = 0, n = 0;
+    for (int y = 0; y < d.rows; ++y) {
+      for (int x = kShift + 12; x < d.cols; ++x, ++n) {
+        const float v = d.at<float>(y, x);
+        if (!std::isfinite(v)) continue;
+        ++n_valid;
+        if (std::abs(v - kShift) <= tolerance) ++n_correct;
+      }
+    }
+    *correct = n_valid ? static_cast<double>(n_correct) / n_valid : 0.0;
+    *valid = static_cast<double>(n_valid) / n;
+  }
+
+  TemporaryFolder folder_{"stereo_match_test"};
+  std::string left_, right_;
+};
+
+TEST_F(StereoMatchTest, RawMatchingFindsTheShiftAndWritesPfm) {
+  const std::string output = folder_.file("raw.pfm");
+  const ToolRun run = stereoMatch({"--left", left_, "--right", right_, "--output", output, "--raw",
+                                   "--window-size", "7", "--disparity-range", "24"});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("valid_fraction:"), std::string::npos) << run.out;
+  cv::Mat d;
+  ASSERT_TRUE(readDisparityFile(output, &d).ok());
+  ASSERT_EQ(d.size(), cv::Size(141, 90));
+  double correct, valid;
+  score(d, 0.0, &correct, &valid);
+  EXPECT_GT(correct, 0.99);  // integer WTA on noise: exact
+  EXPECT_GT(valid, 0.85);    // all but the top and bottom rows the window leaves out
+  // The window leaves the image on the first row: invalid.
+  EXPECT_FALSE(std::isfinite(d.at<float>(0, 0)));
+}
+
+TEST_F(StereoMatchTest, DefaultFilteredMatchingWritesPngDisparityTimes256) {
+  const std::string output = folder_.file("filtered.png");
+  const ToolRun run = stereoMatch({"--left", left_, "--right", right_, "--output", output,
+                                   "--disparity-range", "32"});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  const cv::Mat png = cv::imread(output, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(png.type(), CV_16UC1);
+  EXPECT_EQ(png.at<uint16_t>(45, 70), kShift * 256);
+  EXPECT_EQ(png.at<uint16_t>(0, 0), 0);  // invalid
+  cv::Mat d;
+  ASSERT_TRUE(readDisparityFile(output, &d).ok());
+  double correct, valid;
+  score(d, 0.5, &correct, &valid);
+  EXPECT_GT(correct, 0.99);
+  EXPECT_GT(valid, 0.8);
+}
+
+TEST_F(StereoMatchTest, RepeatPrintsTheMedianTime) {
+  const ToolRun run = stereoMatch({"--left", left_, "--right", right_, "--repeat", "3",
+                                   "--disparity-range", "16", "--threads", "1"});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  const auto at = run.out.find("median_ms: ");
+  ASSERT_NE(at, std::string::npos) << run.out;
+  EXPECT_GT(std::stod(run.out.substr(at + 11)), 0.0);
+}
+
+TEST_F(StereoMatchTest, FlagsAfterConfigOverrideItAndFlagsBeforeAreOverridden) {
+  const std::string config = folder_.file("c.yaml");
+  std::ofstream(config) << "window_size: 5\ndisparity_range: 40\nprefilter: log\n";
+  ToolRun run = stereoMatch({"--window-size", "13", "--prefilter", "xsobel", "--config", config,
+                             "--window-size", "7", "--print-config"});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("window_size: 7\n"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("disparity_range: 40\n"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("prefilter: log\n"), std::string::npos) << run.out;
+  // --raw where it stands; a later flag turns subpixel back on.
+  run = stereoMatch({"--raw", "--subpixel=parabola", "--print-config"});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("subpixel: parabola\n"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("left_right_check: false\n"), std::string::npos) << run.out;
+}
+
+TEST_F(StereoMatchTest, ShippedDefaultConfigGivesTheSameResultAsNoConfig) {
+  const std::string a = folder_.file("a.pfm"), b = folder_.file("b.pfm");
+  const std::string config = testing_support::sourceDir() + "/config/default.yaml";
+  ASSERT_EQ(stereoMatch({"--left", left_, "--right", right_, "--output", a}).exit_code, kExitOk);
+  const ToolRun run = stereoMatch({"--config", config, "--left", left_, "--right", right_,
+                                   "--output", b});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  cv::Mat da, db;
+  ASSERT_TRUE(readDisparityFile(a, &da).ok());
+  ASSERT_TRUE(readDisparityFile(b, &db).ok());
+  ASSERT_EQ(da.size(), db.size());
+  int different = 0;
+  for (int y = 0; y < da.rows; ++y) {
+    for (int x = 0; x < da.cols; ++x) {
+      const float a = da.at<float>(y, x), b = db.at<float>(y, x);
+      if (!(a == b || (std::isnan(a) && std::isnan(b)))) ++different;
+    }
+  }
+  EXPECT_EQ(different, 0);
+}
+
+TEST_F(StereoMatchTest, BadArgumentsPrintUsageAndExit2) {
+  const std::string bad_config = folder_.file("bad.yaml");
+  std::ofstream(bad_config) << "window_size: 9\nwindow: 3\n";
+  const std::vector<std::vector<std::string>> cases = {
+      {},
+      {"--left", left_},
+      {"--left", left_, "--right", right_, "--no-such-flag", "1"},
+      {"--left", left_, "--right", right_, "--window-size"},
+      {"--left", left_, "--right", right_, "--window-size", "8"},
+      {"--left", left_, "--right", right_, "--window-size", "nine"},
+      {"--left", left_, "--right", right_, "--left-right-check", "maybe"},
+      {"--left", left_, "--right", right_, "--disparity-range", "0"},
+      {"--left", left_, "--right", right_, "--output", folder_.file("out.jpg")},
+      {"--left", left_, "--right", right_, "--repeat", "0"},
+      {"--left", left_, "--right", right_, "--config", bad_config},
+      {"--left", left_, "--right", right_, "--config", folder_.file("missing.yaml")},
+      {"--left", left_, "--right", right_, "stray"},
+  };
+  for (const auto& arguments : cases) {
+    std::string joined;
+    for (const auto& a : arguments) joined += a + " ";
+    const ToolRun run = stereoMatch(arguments);
+    EXPECT_EQ(run.exit_code, kExitBadUsage) << joined;
+    EXPECT_NE(run.err.find("usage: stereo_match"), std::string::npos) << joined << "\n" << run.err;
+  }
+}
+
+TEST_F(StereoMatchTest, UnreadableOrMismatchedInputFailsWithExit1) {
+  const std::string small = folder_.file("small.png");
+  ASSERT_TRUE(cv::imwrite(small, testing_support::randomImage(40, 50, CV_8UC1, 3)));
+  for (const auto& arguments : std::vector<std::vector<std::string>>{
+           {"--left", folder_.file("missing.png"), "--right", right_},
+           {"--left", left_, "--right", small},
+           {"--left", left_, "--right", right_, "--output", folder_.file("no/such/dir/d.pfm")}}) {
+    const ToolRun run = stereoMatch(arguments);
+    EXPECT_EQ(run.exit_code, kExitFailure) << arguments[1] << " " << arguments[3];
+    EXPECT_NE(run.err.find("stereo_match: "), std::string::npos);
+  }
+}
+
+TEST_F(StereoMatchTest, HelpGoesToStdoutAndListsEveryOption) {
+  const ToolRun run = stereoMatch({"--help"});
+  EXPECT_EQ(run.exit_code, kExitOk);
+  for (const char* flag : {"--window-size", "--min-disparity", "--disparity-range", "--prefilter",
+                           "--subpixel", "--left-right-check", "--uniqueness-ratio",
+                           "--cost-threshold-check", "--threads", "--raw", "--repeat", "--config"}) {
+    EXPECT_NE(run.out.find(flag), std::string::npos) << flag;
+  }
+}
+
+}  // namespace
+}  // namespace tools
+}  // namespace embedded_stereo
