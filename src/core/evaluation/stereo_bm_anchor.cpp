@@ -1,5 +1,7 @@
 #include "embedded_stereo/core/evaluation/stereo_bm_anchor.h"
 
+#include "embedded_stereo/core/evaluation/opencv_disparity.h"
+
 #include <limits>
 #include <sstream>
 #include <string>
@@ -64,21 +66,8 @@ Status StereoBmAnchor::compute(const cv::Mat& left_grey, const cv::Mat& right_gr
   if (left_grey.cols < window || left_grey.rows < window) {
     return Status::Error("StereoBM: image smaller than the correlation window");
   }
-  try {
-    matcher_->compute(left_grey, right_grey, fixed_point_);
-  } catch (const cv::Exception& e) {
-    return Status::Error(std::string("StereoBM failed: ") + e.what());
-  }
-  disparity->create(fixed_point_.size(), CV_32FC1);
-  const int invalid_below = options_.min_disparity * 16;
-  for (int y = 0; y < fixed_point_.rows; ++y) {
-    const int16_t* in = fixed_point_.ptr<int16_t>(y);
-    float* out = disparity->ptr<float>(y);
-    for (int x = 0; x < fixed_point_.cols; ++x) {
-      out[x] = in[x] < invalid_below ? std::numeric_limits<float>::quiet_NaN() : in[x] / 16.0f;
-    }
-  }
-  return Status::Ok();
+  return computeOpenCvDisparity(*matcher_, "StereoBM", left_grey, right_grey, options_.min_disparity,
+                                &fixed_point_, disparity);
 }
 
 }  // namespace embedded_stereo

@@ -316,6 +316,27 @@ struct StripeMatcher {
     }
   }
 
+  // window = sum of columns 0 .. columns - 1 of sums (slid down a row first if `slide`).
+  void startWindow(Lane* sums, Lane* window, int columns, bool slide, const RowPair& rows) {
+    for (int j = 0; j < Dp; j += 2 * L) {
+      V w0 = Ops::all(0), w1 = Ops::all(0);
+      for (int x = 0; x < columns; ++x) {
+        Lane* cs = sums + static_cast<size_t>(x) * Dp;
+        V c0, c1;
+        if (slide) {
+          slideColumn(columnPixels(rows, x), rows, x, j, cs, &c0, &c1);
+        } else {
+          c0 = cv::vx_load(cs + j);
+          c1 = cv::vx_load(cs + j + L);
+        }
+        w0 = Ops::add(w0, c0);
+        w1 = Ops::add(w1, c1);
+      }
+      cv::v_store(window + j, w0);
+      cv::v_store(window + j + L, w1);
+    }
+  }
+
   // One centre row. `slide`: move column_sums from row y - 1 first (false on a stripe's first row).
   void matchRow(int y, bool slide) {
     MatchingEvidence& e = *a.out;
@@ -331,44 +352,10 @@ struct StripeMatcher {
     const V vmax = Ops::all(Ops::kMax);
     for (int i = 0; i + L <= right_length; i += L) cv::v_store(right_cost + i, vmax);
 
-    // Window sums of the virtual centre column r - 1: columns -1 (zeros) .. 2r - 1, slid first.
-    for (int j = 0; j < Dp; j += 2 * L) {
-      V w0 = Ops::all(0), w1 = Ops::all(0);
-      for (int x = 0; x < 2 * r; ++x) {
-        Lane* cs = column_sums + static_cast<size_t>(x) * Dp;
-        V c0, c1;
-        if (slide) {
-          slideColumn(columnPixels(rows, x), rows, x, j, cs, &c0, &c1);
-        } else {
-          c0 = cv::vx_load(cs + j);
-          c1 = cv::vx_load(cs + j + L);
-        }
-        w0 = Ops::add(w0, c0);
-        w1 = Ops::add(w1, c1);
-      }
-      cv::v_store(window_sums + j, w0);
-      cv::v_store(window_sums + j + L, w1);
-    }
-    // Small window: the virtual centre column r - 1 covers columns 0 .. 2r - 2.
-    if (a.small_window) {
-      for (int j = 0; j < Dp; j += 2 * L) {
-        V w0 = Ops::all(0), w1 = Ops::all(0);
-        for (int x = 0; x <= 2 * r - 2; ++x) {
-          Lane* cs = small_column_sums + static_cast<size_t>(x) * Dp;
-          V c0, c1;
-          if (slide) {
-            slideColumn(columnPixels(small_rows, x), small_rows, x, j, cs, &c0, &c1);
-          } else {
-            c0 = cv::vx_load(cs + j);
-            c1 = cv::vx_load(cs + j + L);
-          }
-          w0 = Ops::add(w0, c0);
-          w1 = Ops::add(w1, c1);
-        }
-        cv::v_store(small_window_sums + j, w0);
-        cv::v_store(small_window_sums + j + L, w1);
-      }
-    }
+    // Window sums of the virtual centre column r - 1, before the first step: the main window
+    // covers columns -1 (zeros) .. 2r - 1, the small one 0 .. 2r - 2.
+    startWindow(column_sums, window_sums, 2 * r, slide, rows);
+    if (a.small_window) startWindow(small_column_sums, small_window_sums, 2 * r - 1, slide, small_rows);
     for (int x = 0; x < r; ++x) writeInvalid(out, x);
     for (int x = W - r; x < W; ++x) writeInvalid(out, x);
     if (slide) {

@@ -23,6 +23,7 @@
 #include "embedded_stereo/ros/matching_conversion.h"
 #include "embedded_stereo/ros/statistics_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
+#include "config_guard.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
@@ -62,9 +63,7 @@ class ConfidenceFilterNodelet : public nodelet::Nodelet {
   ConfidenceFilter filter_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<ConfidenceFilterConfig>> config_server_;
-  ConfidenceFilterConfig last_valid_config_ = ConfidenceFilterConfig::__getDefault__();
-  bool have_valid_config_ = false;
-  std::string config_error_;  // why the start-up parameters were refused
+  ConfigGuard<ConfidenceFilterConfig> config_guard_;
 
   // Per-frame buffers, reused.
   cv::Mat disparity_, confidence_;
@@ -106,22 +105,8 @@ void ConfidenceFilterNodelet::configCb(ConfidenceFilterConfig& config, uint32_t 
   if (status) {
     status = filter_.setOptions(options);
   }
-  if (!status) {
-    if (have_valid_config_) {
-      NODELET_ERROR_THROTTLE(1.0, "confidence parameters refused: %s; keeping the previous ones",
-                             status.message().c_str());
-      config = last_valid_config_;  // pushed back to the parameter server and clients
-    } else {
-      // Invalid at start-up: there is nothing previous to keep; filter nothing until fixed.
-      NODELET_ERROR("confidence parameters refused: %s; no output until they are fixed",
-                    status.message().c_str());
-      config_error_ = status.message();
-    }
-    return;
-  }
-  last_valid_config_ = config;
-  have_valid_config_ = true;
-  config_error_.clear();
+  const std::string refusal = config_guard_.update(&config, status, "confidence parameters");
+  if (!refusal.empty()) NODELET_ERROR_THROTTLE(1.0, "%s", refusal.c_str());
 }
 
 void ConfidenceFilterNodelet::reject(const std::string& reason) {
@@ -131,7 +116,7 @@ void ConfidenceFilterNodelet::reject(const std::string& reason) {
 
 void ConfidenceFilterNodelet::matchingCb(const MatchingConstPtr& matching) {
   std::lock_guard<std::mutex> lock(filter_mutex_);
-  if (!have_valid_config_) return reject("confidence parameters invalid: " + config_error_);
+  if (!config_guard_.valid()) return reject("confidence parameters invalid: " + config_guard_.error());
   const auto start = std::chrono::steady_clock::now();
   // `evidence` views the message's planes: `matching` outlives it.
   MatchingEvidence evidence;

@@ -30,6 +30,7 @@
 #include "embedded_stereo/ros/image_conversion.h"
 #include "embedded_stereo/ros/matching_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
+#include "config_guard.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
@@ -76,9 +77,7 @@ class DisparityNodelet : public nodelet::Nodelet {
   pluginlib::UniquePtr<StereoBackend> backend_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<DisparityConfig>> config_server_;
-  DisparityConfig last_valid_config_ = DisparityConfig::__getDefault__();
-  bool have_valid_config_ = false;
-  std::string config_error_;  // why the start-up parameters were refused
+  ConfigGuard<DisparityConfig> config_guard_;
 
   // Per-frame buffers, reused.
   cv::Mat left_grey_, right_grey_, float_disparity_;
@@ -180,22 +179,8 @@ void DisparityNodelet::configCb(DisparityConfig& config, uint32_t /*level*/) {
   if (status) {
     if (backend_) status = backend_->configure(options, evidenceRequest(config));
   }
-  if (!status) {
-    if (have_valid_config_) {
-      NODELET_ERROR_THROTTLE(1.0, "matching parameters refused: %s; keeping the previous ones",
-                             status.message().c_str());
-      config = last_valid_config_;  // pushed back to the parameter server and clients
-    } else {
-      // Invalid at start-up: there is nothing previous to keep; match nothing until fixed.
-      NODELET_ERROR("matching parameters refused: %s; no disparity until they are fixed",
-                    status.message().c_str());
-      config_error_ = status.message();
-    }
-    return;
-  }
-  last_valid_config_ = config;
-  have_valid_config_ = true;
-  config_error_.clear();
+  const std::string refusal = config_guard_.update(&config, status, "matching parameters");
+  if (!refusal.empty()) NODELET_ERROR_THROTTLE(1.0, "%s", refusal.c_str());
 }
 
 void DisparityNodelet::reject(const std::string& reason) {
@@ -235,7 +220,7 @@ void DisparityNodelet::imageCb(const ImageConstPtr& left, const CameraInfoConstP
   }
   std::lock_guard<std::mutex> lock(backend_mutex_);
   if (!backend_) return;
-  if (!have_valid_config_) return reject("matching parameters invalid: " + config_error_);
+  if (!config_guard_.valid()) return reject("matching parameters invalid: " + config_guard_.error());
   const auto start = std::chrono::steady_clock::now();
   StereoGeometry geometry;
   Status status = match(*left, *left_info, *right, *right_info, &geometry);
