@@ -3,8 +3,8 @@
 
 # Every .cpp under src/core/ (by concept: matching/, confidence/, evaluation/, ...), except the
 # SIMD kernels, compiled once per instruction set (baseline; on x86-64 also AVX2) and chosen at
-# run time from the CPU's features. No -march=native anywhere. (An AVX-512BW build through
-# OpenCV's intrinsics measured slower than AVX2, so there is none.)
+# run time from the CPU's features; the build never targets the build machine's own CPU.
+# (An AVX-512BW build through OpenCV's intrinsics measured slower than AVX2, so there is none.)
 file(GLOB_RECURSE CORE_SOURCES ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
 list(FILTER CORE_SOURCES EXCLUDE REGEX "/simd/")
 set(CORE_SIMD_SOURCES ${PROJECT_SOURCE_DIR}/src/core/simd/sad_kernel_baseline.cpp)
