@@ -12,9 +12,6 @@
 #include <image_transport/image_transport.h>
 #include <image_transport/subscriber_filter.h>
 #include <message_filters/subscriber.h>
-#include <message_filters/sync_policies/approximate_time.h>
-#include <message_filters/sync_policies/exact_time.h>
-#include <message_filters/synchronizer.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <pluginlib/class_loader.hpp>
@@ -31,6 +28,7 @@
 #include "embedded_stereo/ros/matching_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "config_guard.h"
+#include "input_sync.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
@@ -44,10 +42,6 @@ using sensor_msgs::ImageConstPtr;
 
 class DisparityNodelet : public nodelet::Nodelet {
  private:
-  using ExactPolicy = message_filters::sync_policies::ExactTime<Image, CameraInfo, Image, CameraInfo>;
-  using ApproximatePolicy =
-      message_filters::sync_policies::ApproximateTime<Image, CameraInfo, Image, CameraInfo>;
-
   void onInit() override;
   void loadBackend(const std::string& name);
   void connectCb();
@@ -63,8 +57,7 @@ class DisparityNodelet : public nodelet::Nodelet {
   std::unique_ptr<image_transport::ImageTransport> it_;
   image_transport::SubscriberFilter left_sub_, right_sub_;
   message_filters::Subscriber<CameraInfo> left_info_sub_, right_info_sub_;
-  std::unique_ptr<message_filters::Synchronizer<ExactPolicy>> exact_sync_;
-  std::unique_ptr<message_filters::Synchronizer<ApproximatePolicy>> approximate_sync_;
+  InputSync<Image, CameraInfo, Image, CameraInfo> sync_;
   int queue_size_ = 5;
   double sync_tolerance_ = 0.01;
   std::mutex connect_mutex_;
@@ -98,15 +91,8 @@ void DisparityNodelet::onInit() {
     NODELET_ERROR("queue_size %d refused: must be >= 1; using 5", queue_size_);
     queue_size_ = 5;
   }
-  if (approximate_sync) {
-    approximate_sync_.reset(new message_filters::Synchronizer<ApproximatePolicy>(
-        ApproximatePolicy(queue_size_), left_sub_, left_info_sub_, right_sub_, right_info_sub_));
-    approximate_sync_->registerCallback(boost::bind(&DisparityNodelet::imageCb, this, _1, _2, _3, _4));
-  } else {
-    exact_sync_.reset(new message_filters::Synchronizer<ExactPolicy>(
-        ExactPolicy(queue_size_), left_sub_, left_info_sub_, right_sub_, right_info_sub_));
-    exact_sync_->registerCallback(boost::bind(&DisparityNodelet::imageCb, this, _1, _2, _3, _4));
-  }
+  sync_.connect(approximate_sync, queue_size_, left_sub_, left_info_sub_, right_sub_, right_info_sub_,
+                boost::bind(&DisparityNodelet::imageCb, this, _1, _2, _3, _4));
   diagnostics_.init(nh, private_nh, getName());
   loadBackend(backend_name_);
 

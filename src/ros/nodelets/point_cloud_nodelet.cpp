@@ -9,9 +9,6 @@
 #include <image_transport/image_transport.h>
 #include <image_transport/subscriber_filter.h>
 #include <message_filters/subscriber.h>
-#include <message_filters/sync_policies/approximate_time.h>
-#include <message_filters/sync_policies/exact_time.h>
-#include <message_filters/synchronizer.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <sensor_msgs/CameraInfo.h>
@@ -24,6 +21,7 @@
 #include "embedded_stereo/ros/image_conversion.h"
 #include "embedded_stereo/ros/point_cloud_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
+#include "input_sync.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
@@ -39,11 +37,6 @@ using stereo_msgs::DisparityImageConstPtr;
 
 class PointCloudNodelet : public nodelet::Nodelet {
  private:
-  using ExactPolicy =
-      message_filters::sync_policies::ExactTime<DisparityImage, Image, CameraInfo, CameraInfo>;
-  using ApproximatePolicy =
-      message_filters::sync_policies::ApproximateTime<DisparityImage, Image, CameraInfo, CameraInfo>;
-
   void onInit() override;
   void connectCb();
   void inputCb(const DisparityImageConstPtr& disparity, const ImageConstPtr& colour,
@@ -54,8 +47,7 @@ class PointCloudNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<DisparityImage> disparity_sub_;
   image_transport::SubscriberFilter colour_sub_;
   message_filters::Subscriber<CameraInfo> left_info_sub_, right_info_sub_;
-  std::unique_ptr<message_filters::Synchronizer<ExactPolicy>> exact_sync_;
-  std::unique_ptr<message_filters::Synchronizer<ApproximatePolicy>> approximate_sync_;
+  InputSync<DisparityImage, Image, CameraInfo, CameraInfo> sync_;
   std::mutex connect_mutex_;
   ros::Publisher points_pub_, depth_pub_;
   DepthEncoding depth_encoding_ = DepthEncoding::kMetres32F;
@@ -81,15 +73,8 @@ void PointCloudNodelet::onInit() {
     NODELET_ERROR("queue_size %d refused: must be >= 1; using 5", queue_size);
     queue_size = 5;
   }
-  if (approximate_sync) {
-    approximate_sync_.reset(new message_filters::Synchronizer<ApproximatePolicy>(
-        ApproximatePolicy(queue_size), disparity_sub_, colour_sub_, left_info_sub_, right_info_sub_));
-    approximate_sync_->registerCallback(boost::bind(&PointCloudNodelet::inputCb, this, _1, _2, _3, _4));
-  } else {
-    exact_sync_.reset(new message_filters::Synchronizer<ExactPolicy>(
-        ExactPolicy(queue_size), disparity_sub_, colour_sub_, left_info_sub_, right_info_sub_));
-    exact_sync_->registerCallback(boost::bind(&PointCloudNodelet::inputCb, this, _1, _2, _3, _4));
-  }
+  sync_.connect(approximate_sync, queue_size, disparity_sub_, colour_sub_, left_info_sub_,
+                right_info_sub_, boost::bind(&PointCloudNodelet::inputCb, this, _1, _2, _3, _4));
   diagnostics_.init(nh, private_nh, getName());
 
   ros::SubscriberStatusCallback connect_cb = boost::bind(&PointCloudNodelet::connectCb, this);
