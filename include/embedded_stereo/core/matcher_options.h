@@ -9,9 +9,10 @@ namespace embedded_stereo {
 
 // Image prefilter applied to both images before matching (thesis 3, 5.2).
 // The default is kSobelX. The thesis recommends kNone over the two filters it tested (LoG and
-// Gaussian, Table 5-1), and among those three it is right; it never tried StereoBM's x-Sobel,
-// which on the Middlebury scenes and Aloe roughly halves the bad pixels of plain SAD and is
-// what lets the defaults beat stereo_image_proc (test/core/quality_test.cpp).
+// Gaussian, Table 5-1), and among those three it is right; it never tried StereoBM's x-Sobel.
+// With the default checks, x-Sobel cuts the median bad-pixel rate over the Middlebury scenes
+// and Aloe from 6.6 % to 3.7 % at higher density, which is what lets the defaults beat
+// stereo_image_proc (test/core/quality_test.cpp).
 enum class Prefilter {
   kNone,       // grey levels as they are (the thesis's choice; the tests' "raw" SAD)
   kGaussian,   // 5x5 Gaussian, sigma = 1 (binomial 1 4 6 4 1, integer, rounded)
