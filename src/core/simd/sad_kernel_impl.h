@@ -45,6 +45,39 @@ struct LaneOps<cv::v_uint16> {
     return cv::v_reduce_min(v);
 #endif
   }
+
+  // Argmin keys: cost << 16 | (0xFFFF - index), so that the smallest key is the lowest cost and,
+  // among equal costs, the highest index. The 16 lanes land in two uint32 vectors, in an order
+  // the callers do not rely on (only minima are taken).
+  static constexpr bool kHasKeys = true;
+  static void keys(const cv::v_uint16& cost, const cv::v_uint16& index, cv::v_uint32* lo, cv::v_uint32* hi) {
+    const cv::v_uint16 inverted = cv::v_sub_wrap(all(kMax), index);
+#if CV_SIMD256
+    lo->val = _mm256_unpacklo_epi16(inverted.val, cost.val);
+    hi->val = _mm256_unpackhi_epi16(inverted.val, cost.val);
+#elif CV_SSE2
+    lo->val = _mm_unpacklo_epi16(inverted.val, cost.val);
+    hi->val = _mm_unpackhi_epi16(inverted.val, cost.val);
+#else
+    cv::v_uint16 a, b;
+    cv::v_zip(inverted, cost, a, b);
+    *lo = cv::v_reinterpret_as_u32(a);
+    *hi = cv::v_reinterpret_as_u32(b);
+#endif
+  }
+  // The minimum key in every lane (a butterfly: no trip through a scalar register).
+  static cv::v_uint32 broadcastMin(const cv::v_uint32& v) {
+#if CV_SIMD256
+    __m256i m = _mm256_min_epu32(v.val, _mm256_permute2x128_si256(v.val, v.val, 1));
+    m = _mm256_min_epu32(m, _mm256_shuffle_epi32(m, 0x4E));
+    return cv::v_uint32(_mm256_min_epu32(m, _mm256_shuffle_epi32(m, 0xB1)));
+#elif CV_SSE4_1
+    const __m128i m = _mm_min_epu32(v.val, _mm_shuffle_epi32(v.val, 0x4E));
+    return cv::v_uint32(_mm_min_epu32(m, _mm_shuffle_epi32(m, 0xB1)));
+#else
+    return cv::vx_setall_u32(cv::v_reduce_min(v));
+#endif
+  }
 };
 
 // Costs in uint32 lanes over 16-bit pixels (mono16, or 8-bit data widened for big windows).
@@ -59,6 +92,7 @@ struct LaneOps<cv::v_uint32> {
   static cv::v_uint32 add(const cv::v_uint32& a, const cv::v_uint32& b) { return a + b; }
   static cv::v_uint32 sub(const cv::v_uint32& a, const cv::v_uint32& b) { return a - b; }
   static Lane reduceMin(const cv::v_uint32& v) { return cv::v_reduce_min(v); }
+  static constexpr bool kHasKeys = false;  // costs use all 32 bits: no room for an index
 };
 
 // Per-lane best and second-best cost (ties: the later, i.e. higher, lane) over cost blocks;
@@ -176,12 +210,58 @@ struct StripeMatcher {
   // (The index search is a minimum over inverted indices: unsigned minimum reductions are the
   // cheap ones on x86.)
   int argmin(const V& cost, const V& index, Lane* min_out) const {
+    if constexpr (Ops::kHasKeys) {
+      cv::v_uint32 lo, hi;
+      Ops::keys(cost, index, &lo, &hi);
+      return fromKey(cv::v_reduce_min(cv::v_min(lo, hi)), min_out);
+    }
     const Lane m = Ops::reduceMin(cost);
     *min_out = m;
     if (m == Ops::kMax) return -1;
     const V vmax = Ops::all(Ops::kMax);
     const Lane inverted = Ops::reduceMin(cv::v_select(cost == Ops::all(m), Ops::sub(vmax, index), vmax));
     return static_cast<int>(Ops::kMax - inverted);
+  }
+
+  // Index of an argmin key, -1 if its cost is kMax (no candidate); *min_out = its cost.
+  static int fromKey(uint32_t key, Lane* min_out) {
+    *min_out = static_cast<Lane>(key >> 16);
+    return *min_out == Ops::kMax ? -1 : static_cast<int>(0xFFFFu - (key & 0xFFFFu));
+  }
+
+  // Best and second best (outside best +-1) over the lanes of `top`; returns the best index
+  // or -1, and sets j2 to the second's index or -1.
+  int bestTwo(const TopTwo<V>& top, Lane* best_cost, int* j2, Lane* second_cost) const {
+    const V index1 = Ops::add(top.start1, iota);
+    if constexpr (Ops::kHasKeys) {
+      // The best key stays in vector lanes for the exclusion test, so the second search does
+      // not wait for a scalar round trip.
+      cv::v_uint32 k1lo, k1hi, k2lo, k2hi;
+      Ops::keys(top.cost1, index1, &k1lo, &k1hi);
+      const cv::v_uint32 best = Ops::broadcastMin(cv::v_min(k1lo, k1hi));
+      const int jb = fromKey(best.get0(), best_cost);
+      if (jb < 0) return -1;
+      Ops::keys(top.cost2, Ops::add(top.start2, iota), &k2lo, &k2hi);
+      // A lane is excluded when its own best is within one index of jb: the low (inverted
+      // index) halves of the keys then differ by -1, 0 or 1.
+      const cv::v_uint32 one = cv::vx_setall_u32(1), two = cv::vx_setall_u32(2);
+      const cv::v_uint32 low = cv::vx_setall_u32(0xFFFFu);
+      const cv::v_uint32 t_lo = (k1lo - best + one) & low, t_hi = (k1hi - best + one) & low;
+      const cv::v_uint32 c_lo = cv::v_select(cv::v_min(t_lo, two) == t_lo, k2lo, k1lo);
+      const cv::v_uint32 c_hi = cv::v_select(cv::v_min(t_hi, two) == t_hi, k2hi, k1hi);
+      *j2 = fromKey(cv::v_reduce_min(cv::v_min(c_lo, c_hi)), second_cost);
+      return jb;
+    }
+    const int jb = argmin(top.cost1, index1, best_cost);
+    if (jb < 0) return -1;
+    // In each lane the best unless it is excluded (a lane holds at most one of the three),
+    // then the lane's second.
+    const V distance = cv::v_absdiff(index1, Ops::all(jb));
+    const V excluded = cv::v_min(distance, Ops::all(1)) == distance;  // distance <= 1
+    const V cost2 = cv::v_select(excluded, top.cost2, top.cost1);
+    const V index2 = cv::v_select(excluded, Ops::add(top.start2, iota), index1);
+    *j2 = argmin(cost2, index2, second_cost);
+    return jb;
   }
 
   // Output rows of one centre row.
@@ -269,9 +349,9 @@ struct StripeMatcher {
         start = Ops::add(start, step);
       }
     }
-    Lane best_cost;
-    const V index1 = Ops::add(top.start1, iota);
-    const int jb = argmin(top.cost1, index1, &best_cost);
+    Lane best_cost, second_cost;
+    int j2;
+    const int jb = bestTwo(top, &best_cost, &j2, &second_cost);
     if (jb < 0) {
       writeInvalid(out, x);
       return;
@@ -280,14 +360,6 @@ struct StripeMatcher {
       Lane small_min;
       out.small[x] = static_cast<int16_t>(dmax - argmin(small_cost, Ops::add(small_start, iota), &small_min));
     }
-    // Second best outside lanes jb-1 .. jb+1: in each lane the best unless it is excluded
-    // (a lane holds at most one of the three), then the lane's second.
-    const V distance = cv::v_absdiff(index1, Ops::all(jb));
-    const V excluded = cv::v_min(distance, Ops::all(1)) == distance;  // distance <= 1
-    const V cost2 = cv::v_select(excluded, top.cost2, top.cost1);
-    const V index2 = cv::v_select(excluded, Ops::add(top.start2, iota), index1);
-    Lane second_cost;
-    const int j2 = argmin(cost2, index2, &second_cost);
     const int d = dmax - jb;
     out.best[x] = static_cast<int16_t>(d);
     out.cost[x] = static_cast<Cost>(best_cost);
