@@ -278,7 +278,9 @@ struct StripeMatcher {
   // Centre pixel x of the current row: moves the window sums one column right (column x + r
   // in, slid down a row first when kSlide; column x - r - 1 out), tracks the best two costs and
   // votes for the right view. kMasked: some lanes (border truncation, padding) are not searched.
-  template <bool kSlide, bool kMasked, bool kSmall>
+  // kBlocks: padded_range / (2L) when known at compile time (the block loop is then unrolled
+  // and its lane indices are constants), 0 otherwise.
+  template <bool kSlide, bool kMasked, bool kSmall, int kBlocks>
   // (Members and rows are copied into locals: stores through the lane pointers could alias
   // them, and the compiler would reload them after every store.)
   EMBEDDED_STEREO_INLINE void matchPixel(int x, const RowPair rows, const RowPair small_rows,
@@ -309,7 +311,12 @@ struct StripeMatcher {
     ColumnPixels pixels{}, small_pixels{};
     if (kSlide) pixels = columnPixels(rows, x + r);
     if (kSlide && kSmall) small_pixels = columnPixels(small_rows, x + r - 1);
-    for (int j = 0; j < Dp; j += 2 * L) {
+    const int blocks = kBlocks > 0 ? kBlocks : Dp / (2 * L);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+    for (int b = 0; b < blocks; ++b) {
+      const int j = b * 2 * L;
       V c[2], sc[2];
       if (kSlide) {
         slideColumn(pixels, rows, x + r, j, cs_in, &c[0], &c[1]);
@@ -372,20 +379,31 @@ struct StripeMatcher {
   }
 
   // Each variant is its own function (not inlined into matchRow), so the register allocation of
-  // one variant's loop does not pay for the others'.
+  // one variant's loop does not pay for the others'. Centre columns [x0, x1).
+  template <bool kSlide, bool kMasked, bool kSmall, int kBlocks>
+  EMBEDDED_STEREO_NOINLINE void matchSpan(int x0, int x1, const RowPair& rows, const RowPair& small_rows,
+                                          const RowOutput& out) {
+    for (int x = x0; x < x1; ++x) matchPixel<kSlide, kMasked, kSmall, kBlocks>(x, rows, small_rows, out);
+  }
+
+  // Interior columns need no lane masking (every searched disparity fits); they get a loop
+  // unrolled for the common block counts.
   template <bool kSlide, bool kSmall>
-  EMBEDDED_STEREO_NOINLINE void matchColumns(const RowPair& rows, const RowPair& small_rows, const RowOutput& out) {
-    // Interior columns need no lane masking: every searched disparity fits.
-    const int first_full = std::max(r, dmax + r);                  // jlo == 0
-    const int last_full = std::min(W - 1 - r, W - 1 - r + (dmax - (D - 1)));  // jhi == D - 1
-    const bool padded = D != Dp;
-    for (int x = r; x <= W - 1 - r; ++x) {
-      if (!padded && x >= first_full && x <= last_full) {
-        matchPixel<kSlide, false, kSmall>(x, rows, small_rows, out);
-      } else {
-        matchPixel<kSlide, true, kSmall>(x, rows, small_rows, out);
-      }
+  void matchColumns(const RowPair& rows, const RowPair& small_rows, const RowOutput& out) {
+    const int x_end = W - r;
+    int x0 = x_end, x1 = x_end;  // interior [x0, x1)
+    if (D == Dp) {
+      x0 = std::min(x_end, std::max(r, dmax + r));                           // jlo == 0
+      x1 = std::max(x0, std::min(x_end, W - r + (dmax - (D - 1))));          // jhi == D - 1
     }
+    matchSpan<kSlide, true, kSmall, 0>(r, x0, rows, small_rows, out);
+    switch (Dp / (2 * L)) {
+      case 1: matchSpan<kSlide, false, kSmall, 1>(x0, x1, rows, small_rows, out); break;
+      case 2: matchSpan<kSlide, false, kSmall, 2>(x0, x1, rows, small_rows, out); break;
+      case 4: matchSpan<kSlide, false, kSmall, 4>(x0, x1, rows, small_rows, out); break;
+      default: matchSpan<kSlide, false, kSmall, 0>(x0, x1, rows, small_rows, out); break;
+    }
+    matchSpan<kSlide, true, kSmall, 0>(x1, x_end, rows, small_rows, out);
   }
 
   // window = sum of columns 0 .. columns - 1 of sums (slid down a row first if `slide`).
