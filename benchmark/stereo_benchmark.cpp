@@ -95,9 +95,24 @@ FrameTime timeFrames(int repeat, const std::function<void()>& frame) {
   return {median(wall), median(cpu)};
 }
 
-// Single-thread work of `frame`: median process CPU time, milliseconds.
+double threadCpuMilliseconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+// Single-thread work of `frame`: median CPU time of the calling thread, milliseconds, after
+// one warm-up call. (Not process CPU time: OpenCV's pool threads, left from the all-threads
+// cases, would add their idle spinning to it.)
 double medianCpuMilliseconds(int repeat, const std::function<void()>& frame) {
-  return timeFrames(repeat, frame).cpu_ms;
+  frame();
+  std::vector<double> cpu;
+  for (int i = 0; i < repeat; ++i) {
+    const double c0 = threadCpuMilliseconds();
+    frame();
+    cpu.push_back(threadCpuMilliseconds() - c0);
+  }
+  return median(cpu);
 }
 
 void check(const Status& s, const char* what) {
