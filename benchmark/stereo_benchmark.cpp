@@ -69,9 +69,9 @@ struct FrameTime {
   double cpu_ms;
 };
 
-double cpuMilliseconds() {
+double cpuMilliseconds(clockid_t clock) {
   timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
@@ -80,39 +80,28 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-FrameTime timeFrames(int repeat, const std::function<void()>& frame) {
+// `cpu_clock`: CLOCK_PROCESS_CPUTIME_ID (all threads) or CLOCK_THREAD_CPUTIME_ID.
+FrameTime timeFrames(int repeat, const std::function<void()>& frame,
+                     clockid_t cpu_clock = CLOCK_PROCESS_CPUTIME_ID) {
   frame();
   frame();
   std::vector<double> wall, cpu;
   for (int i = 0; i < repeat; ++i) {
-    const double c0 = cpuMilliseconds();
+    const double c0 = cpuMilliseconds(cpu_clock);
     const auto t0 = std::chrono::steady_clock::now();
     frame();
     const auto t1 = std::chrono::steady_clock::now();
-    cpu.push_back(cpuMilliseconds() - c0);
+    cpu.push_back(cpuMilliseconds(cpu_clock) - c0);
     wall.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
   }
   return {median(wall), median(cpu)};
 }
 
-double threadCpuMilliseconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-// Single-thread work of `frame`: median CPU time of the calling thread, milliseconds, after
-// one warm-up call. (Not process CPU time: OpenCV's pool threads, left from the all-threads
-// cases, would add their idle spinning to it.)
+// Single-thread work of `frame`: median CPU time of the calling thread, milliseconds. (Not
+// process CPU time: OpenCV's pool threads, left from the all-threads cases, would add their
+// idle spinning to it.)
 double medianCpuMilliseconds(int repeat, const std::function<void()>& frame) {
-  frame();
-  std::vector<double> cpu;
-  for (int i = 0; i < repeat; ++i) {
-    const double c0 = threadCpuMilliseconds();
-    frame();
-    cpu.push_back(threadCpuMilliseconds() - c0);
-  }
-  return median(cpu);
+  return timeFrames(repeat, frame, CLOCK_THREAD_CPUTIME_ID).cpu_ms;
 }
 
 void check(const Status& s, const char* what) {
