@@ -91,7 +91,8 @@ void runCaseWithKernel(const Case& c, unsigned seed) {
   EvidenceRequest request;
   request.small_window = c.window >= 5;
   MatchingEvidence ref, got;
-  ASSERT_TRUE(computeReferenceEvidence(smooth, right, o, request, &ref).ok());
+  const Status reference = computeReferenceEvidence(smooth, right, o, request, &ref);
+  ASSERT_TRUE(reference.ok()) << reference.message();
   SadMatcher matcher;
   ASSERT_TRUE(matcher.setOptions(o).ok());
   matcher.setRequest(request);
@@ -126,6 +127,17 @@ TEST(SadMatcher, EqualsReferenceOnTinyImagesAndHugeRanges) {
   runCase({9, 10, 9, -2, 5, CV_8UC1, Subpixel::kEquiangular, 1}, 22);
   runCase({12, 17, 5, 0, 40, CV_8UC1, Subpixel::kEquiangular, 1}, 23);  // range wider than image
   runCase({12, 17, 5, 30, 8, CV_8UC1, Subpixel::kEquiangular, 1}, 24);  // no candidate anywhere
+}
+
+// Ranges that fill whole blocks of lanes (16, 32, 64, 128: every block count the kernels
+// unroll the unmasked interior for, on 16- and 32-bit lanes), on images wide enough to have
+// interior columns.
+TEST(SadMatcher, EqualsReferenceInTheUnmaskedInterior) {
+  runCase({14, 60, 9, 0, 16, CV_8UC1, Subpixel::kEquiangular, 1}, 41);
+  runCase({14, 110, 9, -5, 32, CV_8UC1, Subpixel::kEquiangular, 1}, 42);
+  runCase({14, 150, 7, 3, 64, CV_8UC1, Subpixel::kParabola, 1}, 43);
+  runCase({12, 230, 9, 0, 128, CV_8UC1, Subpixel::kEquiangular, 2}, 44);
+  runCase({20, 110, 17, 0, 32, CV_8UC1, Subpixel::kEquiangular, 1}, 45);  // 32-bit lanes
 }
 
 TEST(SadMatcher, ThreadsGiveIdenticalResults) {
