@@ -9,4 +9,4 @@ subpixel: equiangular
 left_right_check: true
 left_right_max_diff: 1
 uniqueness_check: true
-uniqueness_ratio: 0.15
+uniqueness_ratio: 0.2

@@ -16,7 +16,7 @@ threads: 0                # worker threads, 0 = all cores
 left_right_check: true
 left_right_max_diff: 1            # pixels
 uniqueness_check: true
-uniqueness_ratio: 0.15            # second best must be >= best * (1 + ratio)
+uniqueness_ratio: 0.2             # second best must be >= best * (1 + ratio)
 cost_threshold_check: false
 cost_low: 0.0                     # mean absolute difference per window pixel, grey levels
 cost_high: 255.0

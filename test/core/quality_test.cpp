@@ -1,7 +1,8 @@
 // Quality with default parameters against OpenCV StereoBM with stereo_image_proc's defaults, on
 // the Middlebury scenes in ../shared/data (if present) and Debian's Aloe pair (issue 2): the
 // median over the scenes of our bad-pixel rate (|d - gt| > 1 over nonocc, valid pixels only)
-// must not exceed StereoBM's, and our median density must not fall below StereoBM's.
+// must not exceed StereoBM's, and our median density must not fall below StereoBM's; so must
+// each scene's.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -136,6 +137,10 @@ TEST(QualityTest, DefaultsAtLeastAsGoodAsStereoBmWithStereoImageProcDefaults) {
     // The anchor must be a working StereoBM, or beating it would prove nothing.
     EXPECT_GT(results[i].stereo_bm.density, 0.2);
     EXPECT_LT(results[i].stereo_bm.bad_rate, 0.5);
+    // Beyond the issue's medians: each scene alone, so that the guarantee holds with any
+    // subset of the scenes (Aloe alone where ../shared is absent).
+    EXPECT_LE(results[i].ours.bad_rate, results[i].stereo_bm.bad_rate) << "bad-pixel rate worse than StereoBM's";
+    EXPECT_GE(results[i].ours.density, results[i].stereo_bm.density) << "density below StereoBM's";
   }
   printTable(results);
 

@@ -39,8 +39,11 @@ struct ConfidenceOptions {
   // Uniqueness: keep a pixel only if second_cost >= best_cost * (1 + uniqueness_ratio),
   // the second best taken outside best +-1. Ratio 0..10 (0.15 = StereoBM's 15 %). As in
   // StereoBM, a tie at cost 0 passes (its confidence score is 0; texture_check rejects it).
+  // Default 0.2, not StereoBM's 0.15: with 0.15 the defaults beat StereoBM (stereo_image_proc's
+  // defaults) on bad pixels on the four Middlebury scenes but not on Aloe (6.21 % against
+  // 5.91 %); with 0.2 they beat it on bad pixels and density on all five (quality_test).
   bool uniqueness_check = true;
-  double uniqueness_ratio = 0.15;
+  double uniqueness_ratio = 0.2;
 
   // Minimum-SAD window thresholds (thesis 6.5.2): keep a pixel only if its best SAD, as the
   // mean absolute difference per window pixel (grey levels, so the same for any window size),
