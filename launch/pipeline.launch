@@ -16,6 +16,9 @@
   <!-- false: load the nodelets into a manager started elsewhere (named `manager`). -->
   <arg name="start_manager" default="true"/>
   <arg name="manager_output" default="screen"/>
+  <!-- Command prefix of the manager process (launch-prefix), e.g. "valgrind" or an
+       environment for sanitizer builds; "" = none. -->
+  <arg name="manager_prefix" default=""/>
   <arg name="config" default="$(find embedded_stereo)/config/default.yaml"/>
   <!-- rectify: calibrated (undistort + rectify from camera_info, as image_proc) or none
        (zero-copy pass-through for already rectified input). -->
@@ -28,6 +31,9 @@
   <arg name="backend" default=""/>
   <!-- REP 118 depth: 32FC1 (metres, NaN invalid) or 16UC1 (millimetres, 0 invalid). -->
   <arg name="depth_encoding" default=""/>
+  <!-- Every nodelet refuses frames of more pixels than this (nodelet default if "":
+       8388608 = 8 Mi pixels, 3840x2160 fits). -->
+  <arg name="max_image_pixels" default=""/>
 
   <!-- Matcher parameters (disparity nodelet); "" = the value in `config`. -->
   <arg name="window_size" default=""/>
@@ -62,11 +68,12 @@
 
   <group ns="$(arg namespace)">
     <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"
-          args="manager" output="$(arg manager_output)"/>
+          args="manager" output="$(arg manager_output)" launch-prefix="$(arg manager_prefix)"/>
 
     <node pkg="nodelet" type="nodelet" name="rectify"
           args="load embedded_stereo/rectify $(arg manager)">
       <param name="mode" value="$(arg rectify_mode)"/>
+      <param if="$(eval arg('max_image_pixels') != '')" name="max_image_pixels" value="$(arg max_image_pixels)"/>
     </node>
 
     <node pkg="nodelet" type="nodelet" name="disparity"
@@ -76,6 +83,7 @@
       <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)"/>
       <param if="$(eval arg('sync_tolerance') != '')" name="sync_tolerance" value="$(arg sync_tolerance)"/>
       <param if="$(eval arg('backend') != '')" name="backend" value="$(arg backend)"/>
+      <param if="$(eval arg('max_image_pixels') != '')" name="max_image_pixels" value="$(arg max_image_pixels)"/>
       <param if="$(eval arg('window_size') != '')" name="window_size" value="$(arg window_size)"/>
       <param if="$(eval arg('min_disparity') != '')" name="min_disparity" value="$(arg min_disparity)"/>
       <param if="$(eval arg('disparity_range') != '')" name="disparity_range" value="$(arg disparity_range)"/>
@@ -90,6 +98,7 @@
     <node pkg="nodelet" type="nodelet" name="confidence_filter"
           args="load embedded_stereo/confidence_filter $(arg manager)">
       <rosparam command="load" file="$(arg config)"/>
+      <param if="$(eval arg('max_image_pixels') != '')" name="max_image_pixels" value="$(arg max_image_pixels)"/>
       <param if="$(eval arg('left_right_check') != '')" name="left_right_check" value="$(arg left_right_check)"/>
       <param if="$(eval arg('left_right_max_diff') != '')" name="left_right_max_diff" value="$(arg left_right_max_diff)"/>
       <param if="$(eval arg('uniqueness_check') != '')" name="uniqueness_check" value="$(arg uniqueness_check)"/>
@@ -116,6 +125,7 @@
       <param if="$(eval arg('approximate_sync') != '')" name="approximate_sync" value="$(arg approximate_sync)"/>
       <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)"/>
       <param if="$(eval arg('depth_encoding') != '')" name="depth_encoding" value="$(arg depth_encoding)"/>
+      <param if="$(eval arg('max_image_pixels') != '')" name="max_image_pixels" value="$(arg max_image_pixels)"/>
     </node>
   </group>
 </launch>

@@ -30,6 +30,8 @@
   <arg name="sync_tolerance" default=""/>
   <arg name="backend" default=""/>
   <arg name="depth_encoding" default=""/>
+  <arg name="max_image_pixels" default=""/>
+  <arg name="manager_prefix" default=""/>
   <arg name="window_size" default=""/>
   <arg name="min_disparity" default=""/>
   <arg name="disparity_range" default=""/>
@@ -72,6 +74,8 @@
     <arg name="sync_tolerance" value="$(arg sync_tolerance)"/>
     <arg name="backend" value="$(arg backend)"/>
     <arg name="depth_encoding" value="$(arg depth_encoding)"/>
+    <arg name="max_image_pixels" value="$(arg max_image_pixels)"/>
+    <arg name="manager_prefix" value="$(arg manager_prefix)"/>
     <arg name="window_size" value="$(arg window_size)"/>
     <arg name="min_disparity" value="$(arg min_disparity)"/>
     <arg name="disparity_range" value="$(arg disparity_range)"/>

@@ -23,9 +23,13 @@ Status CpuBackend::compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
                            MatchingEvidence* evidence) {
   Status s = checkMatchingInput(left_grey, right_grey, options().window_size);
   if (!s.ok()) return s;
-  applyPrefilter(left_grey, options().prefilter, options().prefilter_cap, &left_filtered_);
-  applyPrefilter(right_grey, options().prefilter, options().prefilter_cap, &right_filtered_);
-  s = matcher_.compute(left_filtered_, right_filtered_, evidence);
+  // The filtered images are the inputs themselves without a prefilter, else views of the
+  // buffers below: the buffers never alias an input (the caller may free it after the frame).
+  const cv::Mat left = applyPrefilter(left_grey, options().prefilter, options().prefilter_cap,
+                                      &left_filtered_);
+  const cv::Mat right = applyPrefilter(right_grey, options().prefilter, options().prefilter_cap,
+                                       &right_filtered_);
+  s = matcher_.compute(left, right, evidence);
   if (!s.ok()) return s;
   if (request().texture) computeWindowVariance(left_grey, options().window_size, &evidence->texture);
   return Status::Ok();

@@ -156,8 +156,8 @@ void evaluateScene(const GroundTruthScene& scene, const PresetOptions& dense,
   result->name = scene.name;
   // Grey as stereo_image_proc matches it (mono8 image_rect = OpenCV's BGR -> grey), for all.
   cv::Mat left, right;
-  ASSERT_TRUE(toGrey(scene.left, PixelEncoding::kBgr8, &left).ok());
-  ASSERT_TRUE(toGrey(scene.right, PixelEncoding::kBgr8, &right).ok());
+  ASSERT_TRUE(toGrey(scene.left, PixelEncoding::kBgr8, &left, &left).ok());
+  ASSERT_TRUE(toGrey(scene.right, PixelEncoding::kBgr8, &right, &right).ok());
   cv::Mat dense_disparity, sparse_disparity;
   ASSERT_NO_FATAL_FAILURE(runPreset(dense, left, right, &dense_disparity));
   ASSERT_NO_FATAL_FAILURE(runPreset(sparse, left, right, &sparse_disparity));

@@ -79,8 +79,8 @@ void evaluateScene(const GroundTruthScene& scene, SceneQuality* quality) {
   // One grey conversion for both: stereo_image_proc matches the mono8 image_rect, which is
   // OpenCV's BGR->grey of the colour image, as toGrey() computes it.
   cv::Mat left_grey, right_grey;
-  ASSERT_TRUE(toGrey(scene.left, PixelEncoding::kBgr8, &left_grey).ok());
-  ASSERT_TRUE(toGrey(scene.right, PixelEncoding::kBgr8, &right_grey).ok());
+  ASSERT_TRUE(toGrey(scene.left, PixelEncoding::kBgr8, &left_grey, &left_grey).ok());
+  ASSERT_TRUE(toGrey(scene.right, PixelEncoding::kBgr8, &right_grey, &right_grey).ok());
 
   cv::Mat ours, stereo_bm;
   runOurDefaults(left_grey, right_grey, quality->disparity_range, &ours);

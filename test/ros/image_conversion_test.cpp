@@ -105,5 +105,23 @@ TEST(StatisticsConversion, CopiesCountsAndRejections) {
   EXPECT_TRUE(message.check_names.empty());
 }
 
+// Issue 7, fault 2: one 8000x8000 pair unloaded every nodelet. Frames beyond
+// max_image_pixels are refused with the reason before any work.
+TEST(ImageSize, FramesBeyondTheLimitAreRefusedWithTheReason) {
+  EXPECT_TRUE(checkImageSize(3840, 2160, kDefaultMaxImagePixels, "left image").ok());
+  EXPECT_TRUE(checkImageSize(4096, 2048, kDefaultMaxImagePixels, "left image").ok());  // exactly 8 Mi
+  const Status refused = checkImageSize(8000, 8000, kDefaultMaxImagePixels, "left image");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.message(),
+            "left image is 8000x8000 = 64000000 pixels, more than max_image_pixels 8388608 (raise "
+            "the parameter to accept such frames)");
+  EXPECT_FALSE(checkImageSize(4096, 2049, kDefaultMaxImagePixels, "x").ok());
+  // No overflow for the largest sizes a message can state.
+  EXPECT_FALSE(checkImageSize(0xFFFFFFFFu, 0xFFFFFFFFu, kDefaultMaxImagePixels, "x").ok());
+  EXPECT_FALSE(checkImageSize(0x10000u, 0x10000u, int64_t(1) << 31, "x").ok());
+  EXPECT_TRUE(checkImageSize(64, 48, 3072, "x").ok());
+  EXPECT_FALSE(checkImageSize(64, 48, 3071, "x").ok());
+}
+
 }  // namespace
 }  // namespace embedded_stereo

@@ -4,6 +4,9 @@
 
 #include <fstream>
 
+#include <filesystem>
+#include <limits>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <rosbag/bag.h>
@@ -235,6 +238,64 @@ TEST(MakeStereoBagTest, WritesABagFromFilesAndAListAndRefusesBadArguments) {
                 with({"--left", folder.file("missing.png"), "--right", folder.file("r0.png"),
                       "--output", folder.file("x.bag")}));
   EXPECT_EQ(run.exit_code, kExitFailure);
+}
+
+// Issue 7: bags were written with NaN in P, a negative baseline or an invalid namespace, which
+// the pipeline then refused (or worse, published) frame by frame.
+TEST(MakeStereoBagTest, RefusesCalibrationsThePipelineWouldRefuseAndInvalidNames) {
+  TemporaryFolder folder("make_stereo_bag_calibration_test");
+  const std::vector<StereoBagFrame> frames = twoFrames();
+  ASSERT_TRUE(cv::imwrite(folder.file("l0.png"), frames[0].left));
+  ASSERT_TRUE(cv::imwrite(folder.file("r0.png"), frames[0].right));
+  auto writeInfos = [&](sensor_msgs::CameraInfo left, sensor_msgs::CameraInfo right) {
+    ASSERT_TRUE(saveCameraInfoYaml(folder.file("left.yaml"), left, "left").ok());
+    ASSERT_TRUE(saveCameraInfoYaml(folder.file("right.yaml"), right, "right").ok());
+  };
+  auto make = [&](std::vector<std::string> extra = {}) {
+    std::vector<std::string> a = {"--left", folder.file("l0.png"), "--right", folder.file("r0.png"),
+                                  "--left-info", folder.file("left.yaml"), "--right-info",
+                                  folder.file("right.yaml"), "--output", folder.file("x.bag")};
+    a.insert(a.end(), extra.begin(), extra.end());
+    std::filesystem::remove(folder.file("x.bag"));
+    return runTool(&runMakeStereoBag, "make_stereo_bag", a);
+  };
+  const sensor_msgs::CameraInfo left = frames[0].left_info, right = frames[0].right_info;
+  writeInfos(left, right);
+  ASSERT_EQ(make().exit_code, kExitOk);
+
+  auto nan_p = right;
+  nan_p.P[2] = std::numeric_limits<double>::quiet_NaN();
+  writeInfos(left, nan_p);
+  tool_testing::ToolRun run = make();
+  EXPECT_EQ(run.exit_code, kExitFailure);
+  EXPECT_NE(run.err.find("right camera_info has P[2] = nan"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(folder.file("x.bag")));
+
+  auto huge_d = left;
+  huge_d.D = {1e6, 0, 0, 0, 0};
+  writeInfos(huge_d, right);
+  run = make();
+  EXPECT_EQ(run.exit_code, kExitFailure);
+  EXPECT_NE(run.err.find("distortion coefficients"), std::string::npos) << run.err;
+
+  auto swapped = right;
+  swapped.P[3] = -swapped.P[3];
+  writeInfos(left, swapped);
+  run = make();
+  EXPECT_EQ(run.exit_code, kExitFailure);
+  EXPECT_NE(run.err.find("negative baseline"), std::string::npos) << run.err;
+
+  writeInfos(left, right);
+  for (const char* ns : {"/ste reo", "/stereo//x", "/stereo/", "/stereo-x"}) {
+    run = make({"--namespace", ns});
+    EXPECT_EQ(run.exit_code, kExitBadUsage) << ns;
+    EXPECT_NE(run.err.find("is not a valid ROS name"), std::string::npos) << ns << ": " << run.err;
+  }
+  EXPECT_EQ(make({"--namespace", "/robot/stereo"}).exit_code, kExitOk);
+  EXPECT_EQ(make({"--frame-id", ""}).exit_code, kExitBadUsage);
+  run = make({"--list", folder.file("")});
+  EXPECT_EQ(run.exit_code, kExitBadUsage);
+  EXPECT_NE(run.err.find("is a directory, not a file"), std::string::npos) << run.err;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "embedded_stereo/tools/stereo_match.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -187,6 +188,40 @@ TEST_F(StereoMatchTest, HelpGoesToStdoutAndListsEveryOption) {
                            "--cost-threshold-check", "--threads", "--raw", "--repeat", "--config"}) {
     EXPECT_NE(run.out.find(flag), std::string::npos) << flag;
   }
+}
+
+// Issue 7: a directory given as --config was silently ignored, a multi-document YAML silently
+// used its first document, and an unwritable --output was found only after the matching.
+TEST_F(StereoMatchTest, DirectoryOrMultiDocumentConfigsAndUnwritableOutputsAreRefused) {
+  const std::string two_documents = folder_.file("two.yaml");
+  std::ofstream(two_documents) << "window_size: 7\n---\nwindow_size: 11\n";
+  ToolRun run = stereoMatch({"--left", left_, "--right", right_, "--config", folder_.file("")});
+  EXPECT_EQ(run.exit_code, kExitBadUsage);
+  EXPECT_NE(run.err.find("is a directory, not a file"), std::string::npos) << run.err;
+  run = stereoMatch({"--left", left_, "--right", right_, "--config", two_documents});
+  EXPECT_EQ(run.exit_code, kExitBadUsage);
+  EXPECT_NE(run.err.find("holds 2 YAML documents"), std::string::npos) << run.err;
+  run = stereoMatch({"--config", folder_.file("missing.yaml"), "--print-config"});
+  EXPECT_EQ(run.exit_code, kExitBadUsage);
+  EXPECT_NE(run.err.find("cannot read config file"), std::string::npos) << run.err;
+
+  // The output check comes before the matching: --repeat would print a timing otherwise.
+  run = stereoMatch({"--left", left_, "--right", right_, "--repeat", "3", "--output",
+                     folder_.file("no/such/dir/d.pfm")});
+  EXPECT_EQ(run.exit_code, kExitFailure);
+  EXPECT_NE(run.err.find("cannot write output"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out.find("median_ms"), std::string::npos) << "matched before refusing";
+  const std::string directory_output = folder_.file("out.pfm");
+  std::filesystem::create_directories(directory_output);
+  run = stereoMatch({"--left", left_, "--right", right_, "--repeat", "2", "--output", directory_output});
+  EXPECT_EQ(run.exit_code, kExitFailure);
+  EXPECT_NE(run.err.find("is a directory, not a file"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out.find("median_ms"), std::string::npos);
+  // A writable output that did not exist is not left behind by the check when the run fails.
+  const std::string fresh = folder_.file("fresh.pfm");
+  run = stereoMatch({"--left", folder_.file("missing.png"), "--right", right_, "--output", fresh});
+  EXPECT_EQ(run.exit_code, kExitFailure);
+  EXPECT_FALSE(std::filesystem::exists(fresh));
 }
 
 }  // namespace

@@ -135,6 +135,27 @@ TEST(StereoOptionsTest, BadYamlIsAnErrorNamingTheFileAndKeyAndChangesNothing) {
   EXPECT_FALSE(loadOptionsYamlFile("/nonexistent/options.yaml", &o).ok());
 }
 
+// Issue 7: a multi-document file used its first document silently; the fuzz run found that
+// Debian's yaml-cpp 0.7 loops allocating on a stray top-level ',' in YAML::LoadAll (and that
+// YAML::Load reads it as an empty file). All are refused, quickly.
+TEST(StereoOptionsTest, MultipleDocumentsAndUnreadableYamlAreRefused) {
+  StereoOptions o;
+  const std::string before = toYaml(o);
+  struct Case { const char* text; const char* expect; };
+  for (const Case& c : {Case{"window_size: 7\n---\nwindow_size: 11\n", "holds 2 YAML documents"},
+                        Case{"---\na: 1\n---\nb: 2\n---\nc: 3\n", "holds 3 or more YAML documents"},
+                        Case{",\n", "not valid YAML"},
+                        Case{", a\"b\"\n", "not valid YAML"},
+                        Case{"window_size: 9\n, flags --con\"off\"\n", "YAML"}}) {
+    const Status s = applyOptionsYaml(c.text, "my.yaml", &o);
+    EXPECT_FALSE(s.ok()) << c.text;
+    EXPECT_NE(s.message().find(c.expect), std::string::npos) << s.message();
+    EXPECT_EQ(toYaml(o), before) << c.text;
+  }
+  EXPECT_TRUE(applyOptionsYaml("---\nwindow_size: 7\n...\n", "one.yaml", &o).ok());
+  EXPECT_EQ(o.matcher.window_size, 7);
+}
+
 // rosparam (PyYAML, YAML 1.1) loads a bare off as false: the shared YAML must quote it.
 TEST(StereoOptionsTest, BareYaml11BooleanWordsMustBeQuoted) {
   StereoOptions o;

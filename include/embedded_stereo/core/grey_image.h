@@ -19,10 +19,12 @@ const char* toString(PixelEncoding e);
 // Number of channels and OpenCV type of an encoding.
 int cvType(PixelEncoding e);
 
-// Converts an image of the given encoding to grey: CV_8UC1 for 8-bit encodings, CV_16UC1 for
-// mono16. Colour uses OpenCV's integer RGB->grey weights. Mono images are copied only if
-// `grey` must not alias them (mono input is returned as a header when possible).
-// Fails if the Mat's type does not match the encoding.
-Status toGrey(const cv::Mat& image, PixelEncoding encoding, cv::Mat* grey);
+// Grey levels of an image of the given encoding, for matching: CV_8UC1 for 8-bit encodings,
+// CV_16UC1 for mono16. Mono input is returned in `grey` as a header of `image` (no copy);
+// colour is converted with OpenCV's integer RGB->grey weights into `*buffer` (allocated once,
+// then reused) and returned in `grey` as a header of it. `*buffer` is never made a view of
+// `image`, so a buffer kept between frames never writes into an input that has been freed or
+// still belongs to someone else. Fails if the Mat's type does not match the encoding.
+Status toGrey(const cv::Mat& image, PixelEncoding encoding, cv::Mat* buffer, cv::Mat* grey);
 
 }  // namespace embedded_stereo

@@ -7,12 +7,15 @@
 
 namespace embedded_stereo {
 
-// Applies the prefilter to a grey image (CV_8UC1 or CV_16UC1) into `out` (same type; reused
-// when already allocated). kNone copies nothing: `out` becomes a header of `grey`.
+// Applies the prefilter to a grey image (CV_8UC1 or CV_16UC1) and returns the filtered image.
+// kNone returns `grey` itself (a header, no copy) and leaves `*buffer` alone; the others filter
+// into `*buffer` (same size and type as `grey`; allocated once, then reused) and return a
+// header of it. `*buffer` is never made a view of `grey`, so a buffer kept between frames
+// never writes into an input that has been freed or still belongs to someone else.
 //  - kGaussian: separable binomial [1 4 6 4 1]/16 (sigma = 1), rounded, border replicated.
 //  - kLoG: thesis Figure 5-1 kernel, floor(response / 8) + mid-grey (128 or 32768), saturated.
 //  - kSobelX: x-Sobel clamped to [-cap, cap] then + cap (range 0..2 cap), like StereoBM;
 //    for CV_16UC1 input cap is prefilter_cap * 256.
-void applyPrefilter(const cv::Mat& grey, Prefilter prefilter, int prefilter_cap, cv::Mat* out);
+cv::Mat applyPrefilter(const cv::Mat& grey, Prefilter prefilter, int prefilter_cap, cv::Mat* buffer);
 
 }  // namespace embedded_stereo

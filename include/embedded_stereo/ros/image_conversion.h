@@ -2,6 +2,7 @@
 // exceptions: bad input returns a Status naming the problem.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -17,6 +18,18 @@ namespace embedded_stereo {
 // core's PixelEncoding; anything the matcher does not accept is an error listing the
 // accepted encodings.
 Status pixelEncodingFromName(const std::string& encoding, PixelEncoding* out);
+
+// Default of every nodelet's `max_image_pixels`: 8 Mi pixels (3840x2160 fits). Frames beyond
+// it are refused before any work: roscpp serializes a message for subscribers in other
+// processes while holding a lock that every publisher of the process needs, the nodelet
+// manager's bond heartbeats included, so one huge output (points2 takes 16 bytes a pixel: an
+// 8000x8000 frame gives 1 GB) stalls the heartbeats past their 4 s timeout, and every nodelet
+// is unloaded. At the default, points2 is at most 134 MB.
+constexpr int64_t kDefaultMaxImagePixels = int64_t(8) << 20;
+
+// Refuses an image of width x height pixels beyond `max_pixels`, with the reason; `what`
+// names the image ("left image").
+Status checkImageSize(uint64_t width, uint64_t height, int64_t max_pixels, const std::string& what);
 
 // Header (no copy) of the pixels of `image`, checked: encoding accepted by
 // pixelEncodingFromName(), little-endian, step and data size consistent with width and

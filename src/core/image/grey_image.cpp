@@ -45,20 +45,27 @@ int cvType(PixelEncoding e) {
   return -1;
 }
 
-Status toGrey(const cv::Mat& image, PixelEncoding encoding, cv::Mat* grey) {
+Status toGrey(const cv::Mat& image, PixelEncoding encoding, cv::Mat* buffer, cv::Mat* grey) {
   if (image.empty()) return Status::Error("image is empty");
   if (image.type() != cvType(encoding)) {
     return Status::Error(std::string("image data does not match its encoding ") +
                          toString(encoding));
   }
-  switch (encoding) {
-    case PixelEncoding::kMono8:
-    case PixelEncoding::kMono16: *grey = image; break;
-    case PixelEncoding::kRgb8: cv::cvtColor(image, *grey, cv::COLOR_RGB2GRAY); break;
-    case PixelEncoding::kBgr8: cv::cvtColor(image, *grey, cv::COLOR_BGR2GRAY); break;
-    case PixelEncoding::kRgba8: cv::cvtColor(image, *grey, cv::COLOR_RGBA2GRAY); break;
-    case PixelEncoding::kBgra8: cv::cvtColor(image, *grey, cv::COLOR_BGRA2GRAY); break;
+  if (encoding == PixelEncoding::kMono8 || encoding == PixelEncoding::kMono16) {
+    *grey = image;  // a header: `buffer` is left alone
+    return Status::Ok();
   }
+  const cv::Mat input = image;                      // keeps the input if `grey` aliases it
+  if (buffer->data == input.data) buffer->release();  // never convert into the input
+  switch (encoding) {
+    case PixelEncoding::kRgb8: cv::cvtColor(input, *buffer, cv::COLOR_RGB2GRAY); break;
+    case PixelEncoding::kBgr8: cv::cvtColor(input, *buffer, cv::COLOR_BGR2GRAY); break;
+    case PixelEncoding::kRgba8: cv::cvtColor(input, *buffer, cv::COLOR_RGBA2GRAY); break;
+    case PixelEncoding::kBgra8: cv::cvtColor(input, *buffer, cv::COLOR_BGRA2GRAY); break;
+    case PixelEncoding::kMono8:
+    case PixelEncoding::kMono16: break;
+  }
+  *grey = *buffer;
   return Status::Ok();
 }
 

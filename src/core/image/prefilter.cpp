@@ -124,21 +124,20 @@ void run(const cv::Mat& grey, Prefilter prefilter, int cap, cv::Mat* out) {
 
 }  // namespace
 
-void applyPrefilter(const cv::Mat& image, Prefilter prefilter, int prefilter_cap, cv::Mat* out) {
+cv::Mat applyPrefilter(const cv::Mat& image, Prefilter prefilter, int prefilter_cap,
+                       cv::Mat* buffer) {
   CV_Assert(image.type() == CV_8UC1 || image.type() == CV_16UC1);
-  if (prefilter == Prefilter::kNone) {
-    *out = image;
-    return;
-  }
-  const cv::Mat grey = image;                  // keeps the input alive if `out` aliases it
-  if (out->data == grey.data) out->release();  // never filter in place
-  out->create(grey.size(), grey.type());
+  if (prefilter == Prefilter::kNone) return image;
+  const cv::Mat grey = image;                        // keeps the input if `buffer` aliases it
+  if (buffer->data == grey.data) buffer->release();  // never filter in place
+  buffer->create(grey.size(), grey.type());
   if (grey.depth() == CV_8U) {
-    run<uint8_t>(grey, prefilter, prefilter_cap, out);
+    run<uint8_t>(grey, prefilter, prefilter_cap, buffer);
   } else {
     // 16-bit data: the x-Sobel clamp scales with the 8 extra bits.
-    run<uint16_t>(grey, prefilter, prefilter_cap * 256, out);
+    run<uint16_t>(grey, prefilter, prefilter_cap * 256, buffer);
   }
+  return *buffer;
 }
 
 }  // namespace embedded_stereo

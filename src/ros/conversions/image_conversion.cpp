@@ -44,6 +44,14 @@ Status makeView(const sensor_msgs::Image& image, int cv_type, const std::string&
 
 }  // namespace
 
+Status checkImageSize(uint64_t width, uint64_t height, int64_t max_pixels, const std::string& what) {
+  const uint64_t pixels = width * height;  // both < 2^32: no overflow
+  if (max_pixels > 0 && pixels <= static_cast<uint64_t>(max_pixels)) return Status::Ok();
+  return Status::Error(what + " is " + std::to_string(width) + "x" + std::to_string(height) + " = " +
+                       std::to_string(pixels) + " pixels, more than max_image_pixels " +
+                       std::to_string(max_pixels) + " (raise the parameter to accept such frames)");
+}
+
 Status pixelEncodingFromName(const std::string& encoding, PixelEncoding* out) {
   return parseEncoding(encoding, out);
 }

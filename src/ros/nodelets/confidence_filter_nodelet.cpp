@@ -24,6 +24,7 @@
 #include "embedded_stereo/ros/statistics_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "config_guard.h"
+#include "max_image_pixels.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
@@ -65,6 +66,7 @@ class ConfidenceFilterNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<ConfidenceFilterConfig>> config_server_;
   ConfigGuard<ConfidenceFilterConfig> config_guard_;
 
+  int64_t max_image_pixels_ = kDefaultMaxImagePixels;
   // Per-frame buffers, reused.
   cv::Mat disparity_, confidence_;
   ConfidenceStatistics statistics_;
@@ -74,6 +76,9 @@ class ConfidenceFilterNodelet : public nodelet::Nodelet {
 void ConfidenceFilterNodelet::onInit() {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& private_nh = getPrivateNodeHandle();
+  std::string error;
+  max_image_pixels_ = readMaxImagePixels(private_nh, &error);
+  if (!error.empty()) NODELET_ERROR("%s", error.c_str());
   diagnostics_.init(nh, private_nh, getName());
   config_server_.reset(
       new dynamic_reconfigure::Server<ConfidenceFilterConfig>(config_mutex_, private_nh));
@@ -120,7 +125,9 @@ void ConfidenceFilterNodelet::matchingCb(const MatchingConstPtr& matching) {
   const auto start = std::chrono::steady_clock::now();
   // `evidence` views the message's planes: `matching` outlives it.
   MatchingEvidence evidence;
-  Status status = viewMatchingMessage(*matching, &evidence);
+  Status status = checkImageSize(matching->disparity.width, matching->disparity.height,
+                                 max_image_pixels_, "matching disparity");
+  if (status) status = viewMatchingMessage(*matching, &evidence);
   StereoGeometry geometry;
   if (status) {
     const cv::Size size = evidence.disparity.size();

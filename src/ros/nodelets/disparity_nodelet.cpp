@@ -29,6 +29,7 @@
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "config_guard.h"
 #include "input_sync.h"
+#include "max_image_pixels.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
@@ -60,6 +61,7 @@ class DisparityNodelet : public nodelet::Nodelet {
   InputSync<Image, CameraInfo, Image, CameraInfo> sync_;
   int queue_size_ = 5;
   double sync_tolerance_ = 0.01;
+  int64_t max_image_pixels_ = kDefaultMaxImagePixels;
   std::mutex connect_mutex_;
   ros::Publisher disparity_pub_, matching_pub_;
 
@@ -72,8 +74,8 @@ class DisparityNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<DisparityConfig>> config_server_;
   ConfigGuard<DisparityConfig> config_guard_;
 
-  // Per-frame buffers, reused.
-  cv::Mat left_grey_, right_grey_, float_disparity_;
+  // Per-frame buffers, reused; never views of a message (it is freed after its frame).
+  cv::Mat left_grey_buffer_, right_grey_buffer_, float_disparity_;
   MatchingEvidence evidence_;
   NodeletDiagnostics diagnostics_;
 };
@@ -91,9 +93,15 @@ void DisparityNodelet::onInit() {
     NODELET_ERROR("queue_size %d refused: must be >= 1; using 5", queue_size_);
     queue_size_ = 5;
   }
+  std::string error;
+  max_image_pixels_ = readMaxImagePixels(private_nh, &error);
+  if (!error.empty()) NODELET_ERROR("%s", error.c_str());
   sync_.connect(approximate_sync, queue_size_, left_sub_, left_info_sub_, right_sub_, right_info_sub_,
-                boost::bind(&DisparityNodelet::imageCb, this, _1, _2, _3, _4));
+                {"left/image_rect", "left/camera_info", "right/image_rect", "right/camera_info"},
+                boost::bind(&DisparityNodelet::imageCb, this, _1, _2, _3, _4),
+                [this](const std::string& warning) { NODELET_WARN("%s", warning.c_str()); });
   diagnostics_.init(nh, private_nh, getName());
+  diagnostics_.setSyncSource([this] { return sync_.statistics(); });
   loadBackend(backend_name_);
 
   config_server_.reset(new dynamic_reconfigure::Server<DisparityConfig>(config_mutex_, private_nh));
@@ -176,23 +184,28 @@ void DisparityNodelet::reject(const std::string& reason) {
 
 Status DisparityNodelet::match(const Image& left, const CameraInfo& left_info, const Image& right,
                                const CameraInfo& right_info, StereoGeometry* geometry) {
+  Status status = checkImageSize(left.width, left.height, max_image_pixels_, "left image");
+  if (status) status = checkImageSize(right.width, right.height, max_image_pixels_, "right image");
+  if (!status) return status;
   cv::Mat left_view, right_view;
   PixelEncoding left_encoding, right_encoding;
-  Status status = viewImage(left, &left_view, &left_encoding);
+  status = viewImage(left, &left_view, &left_encoding);
   if (!status) return Status::Error("left " + status.message());
   status = viewImage(right, &right_view, &right_encoding);
   if (!status) return Status::Error("right " + status.message());
   status = stereoGeometryFromCameraInfo(left_info, right_info, left_view.size(), right_view.size(),
                                         geometry);
   if (!status) return status;
-  status = toGrey(left_view, left_encoding, &left_grey_);
-  if (status) status = toGrey(right_view, right_encoding, &right_grey_);
+  // Views of the messages (mono) or of the conversion buffers (colour).
+  cv::Mat left_grey, right_grey;
+  status = toGrey(left_view, left_encoding, &left_grey_buffer_, &left_grey);
+  if (status) status = toGrey(right_view, right_encoding, &right_grey_buffer_, &right_grey);
   if (!status) return status;
-  if (left_grey_.type() != right_grey_.type()) {
+  if (left_grey.type() != right_grey.type()) {
     return Status::Error("left image is " + left.encoding + " but right image is " + right.encoding +
                          " (bit depths differ)");
   }
-  return backend_->compute(left_grey_, right_grey_, &evidence_);
+  return backend_->compute(left_grey, right_grey, &evidence_);
 }
 
 void DisparityNodelet::imageCb(const ImageConstPtr& left, const CameraInfoConstPtr& left_info,

@@ -35,21 +35,55 @@ void NodeletDiagnostics::rejected(const std::string& reason) {
   last_rejection_ = reason;
 }
 
+void NodeletDiagnostics::setSyncSource(std::function<SyncStatistics()> source) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sync_source_ = std::move(source);
+}
+
 void NodeletDiagnostics::report(diagnostic_updater::DiagnosticStatusWrapper& status) {
   std::lock_guard<std::mutex> lock(mutex_);
+  // Every problem since the last report makes the status WARN, each named in the summary.
+  std::string problems;
+  auto problem = [&problems](const std::string& text) {
+    problems += (problems.empty() ? "" : "; ") + text;
+  };
   if (rejected_ > rejected_reported_) {
-    status.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%ld input frame(s) rejected: %s",
-                    rejected_ - rejected_reported_, last_rejection_.c_str());
-  } else {
-    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "inputs ok");
+    problem(std::to_string(rejected_ - rejected_reported_) + " input frame(s) rejected: " +
+            last_rejection_);
   }
   rejected_reported_ = rejected_;
+  SyncStatistics sync;
+  if (sync_source_) {
+    sync = sync_source_();
+    long unpaired = 0;
+    for (long n : sync.unpaired) unpaired += n;
+    if (unpaired > unpaired_reported_) {
+      problem(std::to_string(unpaired - unpaired_reported_) + " input message(s) unpaired");
+    }
+    if (sync.resets > resets_reported_) problem("synchronisation reset: " + sync.last_reset);
+    unpaired_reported_ = unpaired;
+    resets_reported_ = sync.resets;
+  }
+  if (problems.empty()) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "inputs ok");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, problems);
+  }
   status.add("frames processed", frames_);
   status.add("last compute time (ms)", last_ms_);
   status.add("mean compute time (ms)", frames_ > 0 ? total_ms_ / frames_ : 0.0);
   status.add("max compute time (ms)", max_ms_);
   status.add("rejected inputs", rejected_);
   status.add("last rejection", last_rejection_);
+  if (sync_source_) {
+    status.add("synchronised sets", sync.sets);
+    for (size_t i = 0; i < sync.inputs.size(); ++i) {
+      status.add("received " + sync.inputs[i], sync.received[i]);
+      status.add("unpaired " + sync.inputs[i], sync.unpaired[i]);
+    }
+    status.add("synchronisation resets", sync.resets);
+    status.add("last synchronisation reset", sync.last_reset);
+  }
 }
 
 }  // namespace embedded_stereo

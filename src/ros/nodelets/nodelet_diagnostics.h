@@ -1,7 +1,9 @@
 // Diagnostics shared by the embedded_stereo nodelets (diagnostic_updater on /diagnostics):
-// output rate, compute time and rejected inputs with the last reason.
+// output rate, compute time, rejected inputs with the last reason and, for the nodelets that
+// synchronise inputs, unpaired input messages and synchronisation resets.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -9,6 +11,8 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <ros/ros.h>
+
+#include "sync_statistics.h"
 
 namespace embedded_stereo {
 
@@ -24,6 +28,8 @@ class NodeletDiagnostics {
   void computeTime(double ms);
   // One input frame rejected (bad input), with the reason.
   void rejected(const std::string& reason);
+  // Where the input synchronisation's statistics come from (called at each report).
+  void setSyncSource(std::function<SyncStatistics()> source);
 
  private:
   void report(diagnostic_updater::DiagnosticStatusWrapper& status);
@@ -39,6 +45,8 @@ class NodeletDiagnostics {
   long frames_ = 0;
   long rejected_ = 0, rejected_reported_ = 0;
   std::string last_rejection_;
+  std::function<SyncStatistics()> sync_source_;
+  long unpaired_reported_ = 0, resets_reported_ = 0;
 };
 
 }  // namespace embedded_stereo

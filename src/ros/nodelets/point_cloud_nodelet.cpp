@@ -22,6 +22,7 @@
 #include "embedded_stereo/ros/point_cloud_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "input_sync.h"
+#include "max_image_pixels.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
@@ -51,6 +52,7 @@ class PointCloudNodelet : public nodelet::Nodelet {
   std::mutex connect_mutex_;
   ros::Publisher points_pub_, depth_pub_;
   DepthEncoding depth_encoding_ = DepthEncoding::kMetres32F;
+  int64_t max_image_pixels_ = kDefaultMaxImagePixels;
   NodeletDiagnostics diagnostics_;
 };
 
@@ -73,9 +75,15 @@ void PointCloudNodelet::onInit() {
     NODELET_ERROR("queue_size %d refused: must be >= 1; using 5", queue_size);
     queue_size = 5;
   }
+  std::string error;
+  max_image_pixels_ = readMaxImagePixels(private_nh, &error);
+  if (!error.empty()) NODELET_ERROR("%s", error.c_str());
   sync_.connect(approximate_sync, queue_size, disparity_sub_, colour_sub_, left_info_sub_,
-                right_info_sub_, boost::bind(&PointCloudNodelet::inputCb, this, _1, _2, _3, _4));
+                right_info_sub_, {"disparity", "left/image_rect_color", "left/camera_info", "right/camera_info"},
+                boost::bind(&PointCloudNodelet::inputCb, this, _1, _2, _3, _4),
+                [this](const std::string& warning) { NODELET_WARN("%s", warning.c_str()); });
   diagnostics_.init(nh, private_nh, getName());
+  diagnostics_.setSyncSource([this] { return sync_.statistics(); });
 
   ros::SubscriberStatusCallback connect_cb = boost::bind(&PointCloudNodelet::connectCb, this);
   std::lock_guard<std::mutex> lock(connect_mutex_);
@@ -111,7 +119,12 @@ void PointCloudNodelet::inputCb(const DisparityImageConstPtr& disparity, const I
   const auto start = std::chrono::steady_clock::now();
   cv::Mat disparity_view, colour_view;
   PixelEncoding colour_encoding;
-  Status status = viewDisparityImage(*disparity, &disparity_view);
+  Status status = checkImageSize(disparity->image.width, disparity->image.height, max_image_pixels_,
+                                 "disparity image");
+  if (status) {
+    status = checkImageSize(colour->width, colour->height, max_image_pixels_, "left/image_rect_color");
+  }
+  if (status) status = viewDisparityImage(*disparity, &disparity_view);
   if (status) {
     status = viewImage(*colour, &colour_view, &colour_encoding);
     if (!status) status = Status::Error("left/image_rect_color: " + status.message());

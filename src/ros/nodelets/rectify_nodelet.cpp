@@ -19,6 +19,7 @@
 
 #include "embedded_stereo/ros/image_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
+#include "max_image_pixels.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
@@ -39,7 +40,7 @@ class RectifyNodelet : public nodelet::Nodelet {
     image_transport::CameraSubscriber camera_sub;  // mode calibrated
     image_transport::Publisher rect_pub, colour_pub;
     image_geometry::PinholeCameraModel model;
-    cv::Mat grey;  // reused
+    cv::Mat grey_buffer;  // colour -> grey conversion, reused; never a view of a message
   };
 
   void onInit() override;
@@ -52,6 +53,7 @@ class RectifyNodelet : public nodelet::Nodelet {
 
   Mode mode_ = Mode::kNone;
   int interpolation_ = cv::INTER_LINEAR;
+  int64_t max_image_pixels_ = kDefaultMaxImagePixels;
   std::unique_ptr<image_transport::ImageTransport> it_;
   std::array<Camera, 2> cameras_;
   std::mutex connect_mutex_;
@@ -78,6 +80,9 @@ void RectifyNodelet::onInit() {
                   interpolation_);
     interpolation_ = cv::INTER_LINEAR;
   }
+  std::string error;
+  max_image_pixels_ = readMaxImagePixels(private_nh, &error);
+  if (!error.empty()) NODELET_ERROR("%s", error.c_str());
   diagnostics_.init(nh, private_nh, getName());
   cameras_[0].side = "left";
   cameras_[1].side = "right";
@@ -128,13 +133,14 @@ Status RectifyNodelet::publish(Camera& camera, const ImageConstPtr& colour) {
     if (encoding == PixelEncoding::kMono8) {
       camera.rect_pub.publish(colour);  // same message, no copy
     } else {
-      status = toGrey(view, encoding, &camera.grey);
+      cv::Mat grey;
+      status = toGrey(view, encoding, &camera.grey_buffer, &grey);
       if (!status) return status;
       cv_bridge::CvImage mono(colour->header, "mono8");
-      if (camera.grey.depth() == CV_16U) {
-        camera.grey.convertTo(mono.image, CV_8U, 1.0 / 256.0);
+      if (grey.depth() == CV_16U) {
+        grey.convertTo(mono.image, CV_8U, 1.0 / 256.0);
       } else {
-        mono.image = camera.grey;
+        mono.image = grey;  // toImageMsg() below copies it
       }
       camera.rect_pub.publish(mono.toImageMsg());
     }
@@ -146,7 +152,8 @@ Status RectifyNodelet::publish(Camera& camera, const ImageConstPtr& colour) {
 void RectifyNodelet::passThrough(Camera& camera, const ImageConstPtr& image) {
   std::lock_guard<std::mutex> lock(process_mutex_);
   const auto start = std::chrono::steady_clock::now();
-  Status status = publish(camera, image);
+  Status status = checkImageSize(image->width, image->height, max_image_pixels_, "image");
+  if (status) status = publish(camera, image);
   if (!status) return reject(camera, status.message());
   diagnostics_.computeTime(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
@@ -158,11 +165,10 @@ void RectifyNodelet::rectify(Camera& camera, const ImageConstPtr& image,
   const auto start = std::chrono::steady_clock::now();
   cv::Mat raw;
   PixelEncoding encoding;
-  Status status = viewImage(*image, &raw, &encoding);
-  if (status) status = checkCameraInfo(*info, raw.size(), camera.side);
-  if (status && info->K[0] <= 0.0) {
-    status = Status::Error(camera.side + " camera_info has no intrinsics (K[0] = 0): not calibrated");
-  }
+  Status status = checkImageSize(image->width, image->height, max_image_pixels_, "image");
+  if (status) status = viewImage(*image, &raw, &encoding);
+  // K, D, R and P: finite, plausible, and a sane mapping (no garbage from NaN or huge D).
+  if (status) status = checkRectificationCalibration(*info, raw.size(), camera.side);
   if (!status) return reject(camera, status.message());
   auto rectified = boost::make_shared<cv_bridge::CvImage>(image->header, image->encoding);
   try {

@@ -1,11 +1,15 @@
 // Calibration YAML <-> sensor_msgs::CameraInfo.
 #include "embedded_stereo/tools/camera_info_yaml.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+
+#include "embedded_stereo/tools/text_file.h"
+#include "embedded_stereo/tools/yaml_document.h"
 
 namespace embedded_stereo {
 namespace tools {
@@ -19,7 +23,18 @@ Status readMatrix(const YAML::Node& root, const std::string& key, int rows, int 
   try {
     const int r = m["rows"].as<int>();
     const int c = m["cols"].as<int>();
-    *values = m["data"].as<std::vector<double>>();
+    const YAML::Node data = m["data"];
+    if (!data.IsSequence()) return Status::Error("'" + key + "' data must be a list of numbers");
+    values->clear();
+    for (size_t i = 0; i < data.size(); ++i) {
+      double v;
+      if (!data[i].IsScalar() || !YAML::convert<double>::decode(data[i], v)) {
+        return Status::Error("'" + key + "' data[" + std::to_string(i) + "] = '" +
+                             (data[i].IsScalar() ? data[i].Scalar() : std::string("?")) +
+                             "' is not a number (YAML spells non-finite values .nan, .inf)");
+      }
+      values->push_back(v);
+    }
     if (r != rows || (cols >= 0 && c != cols)) {
       return Status::Error("'" + key + "' must be " + std::to_string(rows) + "x" +
                            (cols >= 0 ? std::to_string(cols) : "N") + ", is " +
@@ -36,10 +51,20 @@ Status readMatrix(const YAML::Node& root, const std::string& key, int rows, int 
   return Status::Ok();
 }
 
+// A number as YAML reads it back (non-finite values as .nan, .inf, -.inf).
+std::string yamlNumber(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
 void writeMatrix(std::ostream& out, const std::string& key, int rows, int cols,
                  const double* data) {
   out << key << ":\n  rows: " << rows << "\n  cols: " << cols << "\n  data: [";
-  for (int i = 0; i < rows * cols; ++i) out << (i ? ", " : "") << data[i];
+  for (int i = 0; i < rows * cols; ++i) out << (i ? ", " : "") << yamlNumber(data[i]);
   out << "]\n";
 }
 
@@ -48,11 +73,8 @@ void writeMatrix(std::ostream& out, const std::string& key, int rows, int cols,
 Status parseCameraInfoYaml(const std::string& yaml_text, const std::string& source,
                            sensor_msgs::CameraInfo* info, std::string* camera_name) {
   YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    return Status::Error(source + ": not valid YAML: " + e.what());
-  }
+  const Status loaded = loadSingleYamlDocument(yaml_text, source, &root);
+  if (!loaded.ok()) return loaded;
   if (!root.IsMap()) return Status::Error(source + ": not a calibration file (expected a map)");
   sensor_msgs::CameraInfo parsed = *info;
   try {
@@ -91,11 +113,10 @@ Status parseCameraInfoYaml(const std::string& yaml_text, const std::string& sour
 
 Status loadCameraInfoYaml(const std::string& path, sensor_msgs::CameraInfo* info,
                           std::string* camera_name) {
-  std::ifstream in(path);
-  if (!in) return Status::Error("cannot read calibration file '" + path + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parseCameraInfoYaml(text.str(), path, info, camera_name);
+  std::string text;
+  const Status s = readTextFile(path, "calibration file", &text);
+  if (!s.ok()) return s;
+  return parseCameraInfoYaml(text, path, info, camera_name);
 }
 
 std::string toCameraInfoYaml(const sensor_msgs::CameraInfo& info, const std::string& camera_name) {

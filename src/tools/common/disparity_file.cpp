@@ -54,8 +54,20 @@ Status readPfm(const std::string& path, cv::Mat* disparity) {
   double scale = 0;
   in >> magic >> cols >> rows >> scale;
   in.get();  // the single whitespace after the header
-  if (magic != "Pf" || cols <= 0 || rows <= 0 || scale == 0) {
+  if (!in || magic != "Pf" || cols <= 0 || rows <= 0 || !(scale != 0) || !std::isfinite(scale)) {
     return Status::Error("'" + path + "' is not a single-channel PFM file");
+  }
+  // The header's size must match the data that follows: a corrupt header must not make us
+  // allocate gigabytes (or overflow) before the read finds the file short.
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff data_bytes = in.tellg() - data_start;
+  in.seekg(data_start);
+  if (static_cast<uint64_t>(cols) * static_cast<uint64_t>(rows) * sizeof(float) >
+      static_cast<uint64_t>(std::max<std::streamoff>(data_bytes, 0))) {
+    return Status::Error("'" + path + "' is truncated: its header says " + std::to_string(cols) +
+                         "x" + std::to_string(rows) + " but " + std::to_string(data_bytes) +
+                         " bytes of data follow");
   }
   const bool file_little = scale < 0;
   cv::Mat d(rows, cols, CV_32FC1);

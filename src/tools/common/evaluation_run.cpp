@@ -93,9 +93,9 @@ Status sceneGrey(const cv::Mat& image, cv::Mat* grey) {
   cv::Mat eight_bit = image;
   if (image.depth() == CV_16U) image.convertTo(eight_bit, CV_8U, 1.0 / 256.0);
   switch (eight_bit.channels()) {
-    case 1: return toGrey(eight_bit, PixelEncoding::kMono8, grey);
-    case 3: return toGrey(eight_bit, PixelEncoding::kBgr8, grey);
-    case 4: return toGrey(eight_bit, PixelEncoding::kBgra8, grey);
+    case 1: return toGrey(eight_bit, PixelEncoding::kMono8, grey, grey);
+    case 3: return toGrey(eight_bit, PixelEncoding::kBgr8, grey, grey);
+    case 4: return toGrey(eight_bit, PixelEncoding::kBgra8, grey, grey);
     default: return Status::Error("scene image has an unsupported channel count");
   }
 }

@@ -1,16 +1,21 @@
 // make_stereo_bag: argument parsing around writeStereoBag().
 #include "embedded_stereo/tools/make_stereo_bag.h"
 
+#include <cctype>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <ros/names.h>
+
+#include "embedded_stereo/ros/stereo_geometry.h"
 
 #include "embedded_stereo/tools/camera_info_yaml.h"
 #include "embedded_stereo/tools/stereo_bag.h"
 #include "embedded_stereo/tools/stereo_match.h"
 #include "embedded_stereo/tools/stereo_options.h"
+#include "embedded_stereo/tools/text_file.h"
 
 namespace embedded_stereo {
 namespace tools {
@@ -28,8 +33,10 @@ struct MakeStereoBagArguments {
 // Reads "LEFT RIGHT" lines (blank lines and # comments skipped); relative paths are taken
 // relative to the list file's folder.
 Status readPairList(const std::string& path, MakeStereoBagArguments* args) {
-  std::ifstream in(path);
-  if (!in) return Status::Error("cannot read pair list '" + path + "'");
+  std::string text;
+  const Status read = readTextFile(path, "pair list", &text);
+  if (!read.ok()) return read;
+  std::istringstream in(text);
   const auto slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
   const auto resolve = [&dir](const std::string& p) { return p.empty() || p[0] == '/' ? p : dir + p; };
@@ -49,6 +56,36 @@ Status readPairList(const std::string& path, MakeStereoBagArguments* args) {
     args->rights.push_back(resolve(right));
   }
   return Status::Ok();
+}
+
+// Whether `ns` is a ROS graph namespace the topics can live in: "" or "/", or names of letters,
+// digits and underscores, each starting with a letter, separated by single slashes, with an
+// optional leading slash (ros::names::validate alone lets "//" and a trailing "/" through).
+bool isGraphNamespace(const std::string& ns, std::string* error) {
+  if (!ros::names::validate(ns, *error)) return false;
+  if (ns.empty() || ns == "/") return true;
+  std::string rest = ns[0] == '/' ? ns.substr(1) : ns;
+  std::istringstream parts(rest);
+  std::string part;
+  int count = 0;
+  while (std::getline(parts, part, '/')) {
+    ++count;
+    if (part.empty() || !std::isalpha(static_cast<unsigned char>(part[0]))) {
+      *error = "each part must start with a letter";
+      return false;
+    }
+    for (char c : part) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') {
+        *error = std::string("'") + c + "' is not allowed (letters, digits, '_')";
+        return false;
+      }
+    }
+  }
+  if (rest.back() == '/' || count == 0) {
+    *error = "no trailing '/'";
+    return false;
+  }
+  return true;
 }
 
 Status parseArguments(int argc, const char* const* argv, MakeStereoBagArguments* a) {
@@ -92,6 +129,14 @@ Status parseArguments(int argc, const char* const* argv, MakeStereoBagArguments*
     return Status::Error("--encoding must be bgr8, rgb8 or mono8");
   }
   if (!(start_seconds >= 0) || start_seconds > 4e9) return Status::Error("--start out of range");
+  std::string name_error;
+  if (!isGraphNamespace(a->bag.topic_namespace, &name_error)) {
+    return Status::Error("--namespace '" + a->bag.topic_namespace + "' is not a valid ROS name: " +
+                         name_error);
+  }
+  if (a->left_frame_id.empty() || a->right_frame_id.empty()) {
+    return Status::Error("--frame-id and --right-frame-id must not be empty");
+  }
   a->bag.start = ros::Time(start_seconds);
   return Status::Ok();
 }
@@ -134,6 +179,26 @@ int runMakeStereoBag(int argc, const char* const* argv, std::ostream& out, std::
   }
   left_info.header.frame_id = args.left_frame_id;
   right_info.header.frame_id = args.right_frame_id;
+  // What the pipeline would refuse is refused here, before a bag of it is written: every
+  // value of K, D, R, P finite and plausible, one rectified pair with a positive baseline.
+  const cv::Size size(static_cast<int>(left_info.width), static_cast<int>(left_info.height));
+  StereoGeometry geometry;
+  s = checkRectificationCalibration(left_info, size, "left");
+  if (s.ok()) {
+    s = checkRectificationCalibration(
+        right_info, cv::Size(static_cast<int>(right_info.width), static_cast<int>(right_info.height)),
+        "right");
+  }
+  if (s.ok()) {
+    s = stereoGeometryFromCameraInfo(left_info, right_info, size,
+                                     cv::Size(static_cast<int>(right_info.width),
+                                              static_cast<int>(right_info.height)),
+                                     &geometry);
+  }
+  if (!s.ok()) {
+    err << "make_stereo_bag: calibration refused: " << s.message() << "\n";
+    return kExitFailure;
+  }
 
   std::vector<StereoBagFrame> frames(args.lefts.size());
   for (size_t i = 0; i < frames.size(); ++i) {

@@ -14,6 +14,7 @@
 #include "embedded_stereo/core/sad_matcher.h"
 #include "embedded_stereo/tools/disparity_file.h"
 #include "embedded_stereo/tools/stereo_options.h"
+#include "embedded_stereo/tools/text_file.h"
 
 namespace embedded_stereo {
 namespace tools {
@@ -164,7 +165,15 @@ int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::os
     return kExitOk;
   }
 
-  cv::Mat left, right, left_grey, right_grey;
+  // An unwritable output is found before the matching, not after.
+  if (!args.output.empty()) {
+    const Status writable = checkWritableFile(args.output, "output");
+    if (!writable.ok()) {
+      err << "stereo_match: " << writable.message() << "\n";
+      return kExitFailure;
+    }
+  }
+  cv::Mat left, right, left_grey, right_grey, left_buffer, right_buffer;
   PixelEncoding left_encoding, right_encoding;
   for (const Status& s : {readImage(args.left, &left, &left_encoding),
                           readImage(args.right, &right, &right_encoding)}) {
@@ -173,8 +182,8 @@ int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::os
       return kExitFailure;
     }
   }
-  for (const Status& s : {toGrey(left, left_encoding, &left_grey),
-                          toGrey(right, right_encoding, &right_grey)}) {
+  for (const Status& s : {toGrey(left, left_encoding, &left_buffer, &left_grey),
+                          toGrey(right, right_encoding, &right_buffer, &right_grey)}) {
     if (!s.ok()) {
       err << "stereo_match: " << s.message() << "\n";
       return kExitFailure;

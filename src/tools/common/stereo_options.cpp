@@ -9,6 +9,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "embedded_stereo/tools/text_file.h"
+#include "embedded_stereo/tools/yaml_document.h"
+
 namespace embedded_stereo {
 namespace tools {
 namespace {
@@ -182,11 +185,8 @@ Status setOption(const std::string& name, const std::string& text, StereoOptions
 Status applyOptionsYaml(const std::string& yaml_text, const std::string& source,
                         StereoOptions* options) {
   YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    return Status::Error(source + ": not valid YAML: " + e.what());
-  }
+  const Status loaded = loadSingleYamlDocument(yaml_text, source, &root);
+  if (!loaded.ok()) return loaded;
   if (root.IsNull()) return Status::Ok();
   if (!root.IsMap()) {
     return Status::Error(source + ": expected a flat map of 'parameter: value' lines");
@@ -223,11 +223,10 @@ Status applyOptionsYaml(const std::string& yaml_text, const std::string& source,
 }
 
 Status loadOptionsYamlFile(const std::string& path, StereoOptions* options) {
-  std::ifstream in(path);
-  if (!in) return Status::Error("cannot read config file '" + path + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  return applyOptionsYaml(text.str(), path, options);
+  std::string text;
+  const Status s = readTextFile(path, "config file", &text);
+  if (!s.ok()) return s;
+  return applyOptionsYaml(text, path, options);
 }
 
 Status validate(const StereoOptions& options) {

@@ -1,0 +1,72 @@
+// CpuBackend across frames: its buffers are reused between frames and must never alias the
+// caller's images (issue 7, fault 1: `prefilter` switched at run time).
+#include <gtest/gtest.h>
+
+#include "embedded_stereo/backends/cpu_backend.h"
+#include "../support/test_data.h"
+
+namespace embedded_stereo {
+namespace {
+
+// Shifted random texture: a pair the matcher finds disparities in.
+void makePair(unsigned seed, cv::Mat* left, cv::Mat* right) {
+  *left = testing_support::randomImage(48, 80, CV_8UC1, seed);
+  *right = cv::Mat(left->size(), CV_8UC1, cv::Scalar(0));
+  (*left)(cv::Rect(5, 0, left->cols - 5, left->rows)).copyTo((*right)(cv::Rect(0, 0, left->cols - 5, left->rows)));
+}
+
+MatcherOptions options(Prefilter prefilter) {
+  MatcherOptions o;
+  o.window_size = 7;
+  o.disparity_range = 16;
+  o.prefilter = prefilter;
+  return o;
+}
+
+void expectSameEvidence(const MatchingEvidence& a, const MatchingEvidence& b, const std::string& what) {
+  const std::pair<const cv::Mat*, const cv::Mat*> planes[] = {
+      {&a.disparity, &b.disparity},         {&a.best_disparity, &b.best_disparity},
+      {&a.best_cost, &b.best_cost},         {&a.second_disparity, &b.second_disparity},
+      {&a.second_cost, &b.second_cost},     {&a.right_disparity, &b.right_disparity}};
+  for (const auto& p : planes) {
+    ASSERT_EQ(p.first->size(), p.second->size()) << what;
+    EXPECT_EQ(cv::norm(*p.first, *p.second, cv::NORM_INF), 0) << what;
+  }
+}
+
+// Frame 1 without prefilter on images the caller owns (headers on its memory, like a ROS
+// message's buffer), then frame 2 with each prefilter: frame 1's images stay untouched and
+// frame 2's evidence equals that of a backend that never saw frame 1.
+TEST(CpuBackend, SwitchingThePrefilterNeverWritesIntoAnEarlierInput) {
+  cv::Mat left1, right1, left2, right2;
+  makePair(1, &left1, &right1);
+  makePair(2, &left2, &right2);
+  const cv::Mat left1_copy = left1.clone(), right1_copy = right1.clone();
+  const cv::Mat left1_view(left1.rows, left1.cols, CV_8UC1, left1.data, left1.step);
+  const cv::Mat right1_view(right1.rows, right1.cols, CV_8UC1, right1.data, right1.step);
+  for (Prefilter p : {Prefilter::kSobelX, Prefilter::kGaussian, Prefilter::kLoG}) {
+    CpuBackend backend;
+    MatchingEvidence evidence;
+    ASSERT_TRUE(backend.configure(options(Prefilter::kNone)).ok());
+    ASSERT_TRUE(backend.compute(left1_view, right1_view, &evidence).ok());
+    ASSERT_TRUE(backend.configure(options(p)).ok());
+    ASSERT_TRUE(backend.compute(left2, right2, &evidence).ok());
+    EXPECT_EQ(cv::norm(left1, left1_copy, cv::NORM_INF), 0) << toString(p) << ": left input written";
+    EXPECT_EQ(cv::norm(right1, right1_copy, cv::NORM_INF), 0) << toString(p) << ": right input written";
+
+    CpuBackend fresh;
+    MatchingEvidence expected;
+    ASSERT_TRUE(fresh.configure(options(p)).ok());
+    ASSERT_TRUE(fresh.compute(left2, right2, &expected).ok());
+    expectSameEvidence(evidence, expected, toString(p));
+    // And back: no prefilter again gives what a fresh backend gives.
+    ASSERT_TRUE(backend.configure(options(Prefilter::kNone)).ok());
+    ASSERT_TRUE(backend.compute(left1_view, right1_view, &evidence).ok());
+    ASSERT_TRUE(fresh.configure(options(Prefilter::kNone)).ok());
+    ASSERT_TRUE(fresh.compute(left1, right1, &expected).ok());
+    expectSameEvidence(evidence, expected, std::string(toString(p)) + " then none");
+  }
+}
+
+}  // namespace
+}  // namespace embedded_stereo
