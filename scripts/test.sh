@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds, runs every gtest and rostest of embedded_stereo
-# (catkin_make run_tests), then counts the test cases in the result XMLs, prints each failure
-# and ends with the line "N passed, N failed, N skipped". Exits non-zero if a test failed,
-# if the build failed or if no test ran.
-#   scripts/test.sh
+# (catkin_make run_tests: the hardening and soak rostests among them), then the nets that need
+# builds of their own: scripts/sanitize.sh (ASan + UBSan build of the core tests, the fuzz run
+# of the tools' readers and the hardening rostest) and scripts/install_check.sh (the demo and
+# a rostest from the install space). Counts the test cases in the result XMLs, prints each
+# failure and ends with the line "N passed, N failed, N skipped". Exits non-zero if a test
+# failed, if the build failed or if no test ran.
+#   scripts/test.sh                 (EMBEDDED_STEREO_NETS=0 skips sanitize and install_check)
 set -euo pipefail
 export PATH=/usr/bin:$PATH
 export ROS_HOSTNAME=localhost
@@ -35,6 +38,21 @@ run_status=$?
 set -e
 if [[ $run_status -ne 0 ]]; then
   echo "test.sh: catkin_make run_tests exited with $run_status"
+fi
+
+# The nets with builds of their own; each writes its JUnit file into $RESULTS/nets (a failing
+# net's cases say why, so their exit status is not needed here).
+if [[ "${EMBEDDED_STEREO_NETS:-1}" != 0 ]]; then
+  mkdir -p "$RESULTS/nets"
+  EMBEDDED_STEREO_NET_RESULTS="$RESULTS/nets" timeout --kill-after=60 2400 \
+    bash "$REPO/scripts/sanitize.sh" </dev/null || echo "test.sh: scripts/sanitize.sh failed"
+  EMBEDDED_STEREO_NET_RESULTS="$RESULTS/nets" timeout --kill-after=60 900 \
+    bash "$REPO/scripts/install_check.sh" </dev/null || echo "test.sh: scripts/install_check.sh failed"
+  for net in sanitize install; do
+    if [[ ! -f "$RESULTS/nets/$net.xml" ]]; then
+      echo "<?xml version=\"1.0\"?><testsuite name=\"$net\" tests=\"1\" failures=\"1\"><testcase classname=\"$net\" name=\"ran\"><failure message=\"no result file: the net did not finish (timeout or build failure)\"/></testcase></testsuite>" > "$RESULTS/nets/$net.xml"
+    fi
+  done
 fi
 
 echo "== results ($RESULTS)"

@@ -18,58 +18,21 @@
 #include <string>
 
 #include "../support/synthetic_scene.h"
+#include "synthetic_messages.h"
 #include "../support/synthetic_sequence.h"
 
 namespace embedded_stereo {
 namespace testing_support {
 namespace {
 
-const char* const kLeftFrame = "synthetic_left_optical";
-const char* const kRightFrame = "synthetic_right_optical";
-
-sensor_msgs::CameraInfo toCameraInfo(const PinholeCalibration& c, const char* frame_id) {
-  sensor_msgs::CameraInfo info;
-  info.header.frame_id = frame_id;
-  info.width = c.width;
-  info.height = c.height;
-  info.distortion_model = "plumb_bob";
-  info.D.assign(c.D.begin(), c.D.end());
-  std::copy(c.K.begin(), c.K.end(), info.K.begin());
-  std::copy(c.R.begin(), c.R.end(), info.R.begin());
-  std::copy(c.P.begin(), c.P.end(), info.P.begin());
-  return info;
-}
-
-// A sensor_msgs/Image holding a copy of `image` (continuous rows, step = cols * elemSize).
-sensor_msgs::Image toImage(const cv::Mat& image, const std::string& encoding,
-                           const char* frame_id) {
-  sensor_msgs::Image msg;
-  msg.header.frame_id = frame_id;
-  msg.width = image.cols;
-  msg.height = image.rows;
-  msg.encoding = encoding;
-  msg.is_bigendian = 0;
-  msg.step = static_cast<uint32_t>(image.cols * image.elemSize());
-  msg.data.resize(static_cast<size_t>(msg.step) * image.rows);
-  for (int r = 0; r < image.rows; ++r)
-    std::memcpy(&msg.data[static_cast<size_t>(r) * msg.step], image.ptr(r), msg.step);
-  return msg;
-}
-
-struct StereoMessages {
-  sensor_msgs::Image left, right;
-  sensor_msgs::CameraInfo left_info, right_info;
-};
+const char* const kLeftFrame = kSyntheticLeftFrame;
+const char* const kRightFrame = kSyntheticRightFrame;
 
 // The four messages of one frame of the given kind (headers' stamps set by the caller).
 StereoMessages frameMessages(SyntheticFrameKind kind, const SyntheticStereoPair& pair,
                              const SyntheticRig& rig) {
   namespace enc = sensor_msgs::image_encodings;
-  StereoMessages m;
-  m.left = toImage(pair.left, enc::RGB8, kLeftFrame);
-  m.right = toImage(pair.right, enc::RGB8, kRightFrame);
-  m.left_info = toCameraInfo(leftCalibration(rig), kLeftFrame);
-  m.right_info = toCameraInfo(rightCalibration(rig), kRightFrame);
+  StereoMessages m = goodStereoMessages(rig, pair);
   switch (kind) {
     case SyntheticFrameKind::kGood: break;
     case SyntheticFrameKind::kMismatchedSize: {

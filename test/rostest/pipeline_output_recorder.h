@@ -91,22 +91,25 @@ class PipelineOutputRecorder {
 
   // Whether a node answers on its XML-RPC API (as `rosnode ping` does): a crashed node stays
   // registered with the master, so being listed proves nothing.
-  static bool nodeAnswers(const std::string& node) {
+  static bool nodeAnswers(const std::string& node) { return nodePid(node) > 0; }
+
+  // The process id a node reports on its XML-RPC API (getPid); -1 if it does not answer.
+  static int nodePid(const std::string& node) {
     XmlRpc::XmlRpcValue args, result, payload;
     args[0] = ros::this_node::getName();
     args[1] = node;
-    if (!ros::master::execute("lookupNode", args, result, payload, false)) return false;
+    if (!ros::master::execute("lookupNode", args, result, payload, false)) return -1;
     std::string host;
     uint32_t port = 0;
-    if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return false;
+    if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return -1;
     XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-    XmlRpc::XmlRpcValue ping_args, ping_result;
-    ping_args[0] = ros::this_node::getName();
-    const bool ok = client.execute("getPid", ping_args, ping_result) && !client.isFault() &&
-                    ping_result.getType() == XmlRpc::XmlRpcValue::TypeArray &&
-                    static_cast<int>(ping_result[0]) == 1;
+    XmlRpc::XmlRpcValue pid_args, pid_result;
+    pid_args[0] = ros::this_node::getName();
+    const bool ok = client.execute("getPid", pid_args, pid_result) && !client.isFault() &&
+                    pid_result.getType() == XmlRpc::XmlRpcValue::TypeArray &&
+                    static_cast<int>(pid_result[0]) == 1;
     client.close();
-    return ok;
+    return ok ? static_cast<int>(pid_result[2]) : -1;
   }
 
  private:
