@@ -42,8 +42,12 @@ catkin_package(
   DEPENDS OpenCV)
 
 # The real source directory (the workspace links to the repository), for ../shared/data.
-get_filename_component(EMBEDDED_STEREO_REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
+# (The workspace's package folder holds links to the repository's entries: CMakeLists.txt's
+# real path is in the repository.)
+get_filename_component(EMBEDDED_STEREO_CMAKELISTS ${PROJECT_SOURCE_DIR}/CMakeLists.txt REALPATH)
+get_filename_component(EMBEDDED_STEREO_REAL_SOURCE_DIR ${EMBEDDED_STEREO_CMAKELISTS} DIRECTORY)
 set(EMBEDDED_STEREO_SHARED_DATA "${EMBEDDED_STEREO_REAL_SOURCE_DIR}/../shared/data")
+set(REAL_SOURCE ${EMBEDDED_STEREO_REAL_SOURCE_DIR})
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
@@ -96,9 +100,23 @@ if(BENCH_SOURCES)
   target_link_libraries(stereo_benchmark embedded_stereo_backends ${OpenCV_LIBRARIES})
 endif()
 
+# ---- install: everything a user runs, so that a released package (bloom, Debian) runs its
+# own tools and demo (scripts/install_check.sh runs both from the install space alone) --------
 install(TARGETS embedded_stereo_core embedded_stereo_backends embedded_stereo_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+foreach(main ${TOOL_MAINS})
+  get_filename_component(name ${main} NAME_WE)
+  string(REGEX REPLACE "_main$" "" name ${name})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+if(TARGET stereo_benchmark)
+  install(TARGETS stereo_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+# The plot script `evaluate` runs and the demo (`rosrun embedded_stereo run_demo`).
+catkin_install_python(PROGRAMS ${REAL_SOURCE}/scripts/plot_evaluation.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS ${REAL_SOURCE}/scripts/run_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 foreach(lib embedded_stereo_nodelets embedded_stereo_backend_plugins embedded_stereo_tools)
   if(TARGET ${lib})
     install(TARGETS ${lib}
@@ -106,9 +124,12 @@ foreach(lib embedded_stereo_nodelets embedded_stereo_backend_plugins embedded_st
       LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   endif()
 endforeach()
-install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(FILES nodelet_plugins.xml backend_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# Files and folders from the real source folder (REAL_SOURCE): the workspace's package folder
+# links to them, and install(DIRECTORY) would copy a link as a link.
+install(DIRECTORY ${REAL_SOURCE}/include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(FILES ${REAL_SOURCE}/nodelet_plugins.xml ${REAL_SOURCE}/backend_plugins.xml
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY ${REAL_SOURCE}/launch ${REAL_SOURCE}/config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---- tests: every test/<layer>/*_test.cpp is a gtest; every test/rostest/*.test a rostest ---
 if(CATKIN_ENABLE_TESTING)
@@ -126,7 +147,7 @@ if(CATKIN_ENABLE_TESTING)
     file(GLOB_RECURSE LAYER_TESTS ${PROJECT_SOURCE_DIR}/test/${layer}/*_test.cpp)
     foreach(t ${LAYER_TESTS})
       get_filename_component(name ${t} NAME_WE)
-      catkin_add_gtest(${name} ${t} TIMEOUT 600)
+      catkin_add_gtest(${name} ${t})
       target_link_libraries(${name} embedded_stereo_test_support embedded_stereo_ros
                             ${TOOLS_LIB} ${catkin_LIBRARIES} gtest_main)
       add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
@@ -138,7 +159,8 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(name ${n} NAME_WE)
     add_executable(${name} EXCLUDE_FROM_ALL ${n})
     target_compile_definitions(${name} PRIVATE ${TEST_DEFS})
-    target_link_libraries(${name} embedded_stereo_test_support embedded_stereo_ros ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
+    target_link_libraries(${name} embedded_stereo_test_support embedded_stereo_ros ${TOOLS_LIB}
+                          ${catkin_LIBRARIES} ${GTEST_LIBRARIES})
     add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
     add_dependencies(tests ${name})
   endforeach()
@@ -146,4 +168,17 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t ${ROSTESTS})
     add_rostest(${t})
   endforeach()
+  # The rostests and their nodes are installed too (built by the `tests` target), so that
+  # scripts/install_check.sh runs a rostest from the install space alone.
+  set(ROSTEST_NODE_TARGETS "")
+  foreach(n ${ROSTEST_NODES})
+    get_filename_component(name ${n} NAME_WE)
+    list(APPEND ROSTEST_NODE_TARGETS ${name})
+  endforeach()
+  install(TARGETS embedded_stereo_test_support ${ROSTEST_NODE_TARGETS} OPTIONAL
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(DIRECTORY ${REAL_SOURCE}/test/rostest/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/rostest
+    FILES_MATCHING PATTERN "*.test" PATTERN "*.xml")
 endif()

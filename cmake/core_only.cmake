@@ -9,7 +9,10 @@ find_package(Threads REQUIRED)
 include(cmake/core_libraries.cmake)
 enable_testing()
 
-get_filename_component(EMBEDDED_STEREO_REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
+# (The workspace's package folder holds links to the repository's entries: CMakeLists.txt's
+# real path is in the repository.)
+get_filename_component(EMBEDDED_STEREO_CMAKELISTS ${PROJECT_SOURCE_DIR}/CMakeLists.txt REALPATH)
+get_filename_component(EMBEDDED_STEREO_REAL_SOURCE_DIR ${EMBEDDED_STEREO_CMAKELISTS} DIRECTORY)
 file(GLOB TEST_SUPPORT ${PROJECT_SOURCE_DIR}/test/support/*.cpp)
 add_library(embedded_stereo_test_support ${TEST_SUPPORT} ${PROJECT_SOURCE_DIR}/test/support/test_data.h)
 set_target_properties(embedded_stereo_test_support PROPERTIES LINKER_LANGUAGE CXX)

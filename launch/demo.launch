@@ -1,7 +1,8 @@
-<!-- Headless demo on a recorded stereo bag (scripts/demo.sh makes one from the Middlebury Aloe
+<!-- Headless demo on a recorded stereo bag (scripts/run_demo makes one from the Middlebury Aloe
      pair): plays it through the pipeline and records the outputs with record_outputs, which
      writes disparity.png, depth.png, points.ply, summary.json and summary.txt into
-     `output_dir` and then ends the launch (required="true").
+     `output_dir` and then ends the launch as Ctrl-C would (summary.json says whether every
+     output arrived).
        roslaunch embedded_stereo demo.launch bag:=output/demo/aloe.bag output_dir:=$PWD/output/demo -->
 <launch>
   <arg name="bag"/>
@@ -33,6 +34,6 @@
        value="--ground-truth $(arg ground_truth) --gt-scale $(arg gt_scale)"/>
   <arg unless="$(eval arg('ground_truth') != '')" name="gt_flags" value=""/>
   <node pkg="embedded_stereo" type="record_outputs" name="record_outputs" ns="$(arg namespace)"
-        required="true" output="screen"
-        args="--output-dir $(arg output_dir) --frames $(arg frames) --timeout $(arg timeout) $(arg gt_flags)"/>
+        output="screen"
+        args="--output-dir $(arg output_dir) --frames $(arg frames) --timeout $(arg timeout) --end-launch true $(arg gt_flags)"/>
 </launch>

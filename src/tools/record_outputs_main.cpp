@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <cv_bridge/cv_bridge.h>
 #include <opencv2/imgcodecs.hpp>
 #include <ros/ros.h>
@@ -49,6 +52,7 @@ struct RecorderArguments {
   int frames = 10;           // stop after this many disparity and points2 messages
   double timeout_s = 120.0;  // give up after this (wall clock)
   double idle_s = 5.0;       // stop when nothing arrived for this long after the first output
+  bool end_launch = false;   // when done, end the roslaunch that started this node
 };
 
 class OutputRecorder {
@@ -225,6 +229,20 @@ bool OutputRecorder::write(const cv::Mat& ground_truth) {
   return summary_.complete;
 }
 
+// Ends the roslaunch that started this node as Ctrl-C would (SIGINT to the parent process),
+// so that a finished demo shuts down cleanly instead of with roslaunch's red "REQUIRED
+// process has died" banner. Does nothing unless the parent is a roslaunch.
+void endParentLaunch() {
+  const pid_t parent = ::getppid();
+  std::ifstream cmdline("/proc/" + std::to_string(parent) + "/cmdline");
+  std::string command((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
+  if (command.find("roslaunch") == std::string::npos) {
+    ROS_WARN("record_outputs: --end-launch true, but the parent process is not roslaunch");
+    return;
+  }
+  ::kill(parent, SIGINT);
+}
+
 bool parseArguments(const std::vector<std::string>& argv, RecorderArguments* a) {
   for (size_t i = 1; i + 1 < argv.size(); i += 2) {
     const std::string& flag = argv[i];
@@ -236,6 +254,7 @@ bool parseArguments(const std::vector<std::string>& argv, RecorderArguments* a) 
     else if (flag == "--frames") s = parseInt(flag, value, &a->frames);
     else if (flag == "--timeout") s = parseDouble(flag, value, &a->timeout_s);
     else if (flag == "--idle") s = parseDouble(flag, value, &a->idle_s);
+    else if (flag == "--end-launch") s = parseBool(flag, value, &a->end_launch);
     else s = Status::Error("unknown flag '" + flag + "'");
     if (!s.ok()) {
       std::cerr << "record_outputs: " << s.message() << "\n";
@@ -261,7 +280,8 @@ int main(int argc, char** argv) {
   RecorderArguments arguments;
   if (!parseArguments(args, &arguments)) {
     std::cerr << "usage: record_outputs --output-dir DIR [--ground-truth GT.png] [--gt-scale S]\n"
-                 "                      [--frames N] [--timeout SECONDS] [--idle SECONDS]\n";
+                 "                      [--frames N] [--timeout SECONDS] [--idle SECONDS]\n"
+                 "                      [--end-launch true|false]\n";
     return 2;
   }
   std::error_code mkdir_error;
@@ -290,5 +310,6 @@ int main(int argc, char** argv) {
   }
   const bool complete = recorder.write(ground_truth);
   if (!complete) ROS_ERROR("record_outputs: not every output arrived (see summary.txt)");
+  if (arguments.end_launch) endParentLaunch();
   return complete ? 0 : 1;
 }

@@ -86,8 +86,8 @@ Status parseArguments(int argc, const char* const* argv, EvaluateArguments* a) {
   return Status::Ok();
 }
 
-// The plot script: --plot-script, ./scripts/, or beside the sources of a catkin workspace
-// (devel/lib/embedded_stereo/evaluate -> src/embedded_stereo/scripts).
+// The plot script: --plot-script, ./scripts/, beside the executable (install space), or beside
+// the sources of a catkin workspace (devel/lib/embedded_stereo/evaluate -> src/embedded_stereo/scripts).
 std::string findPlotScript(const std::string& given) {
   if (!given.empty()) return given;
   std::vector<std::string> candidates{"scripts/plot_evaluation.py"};
@@ -96,6 +96,7 @@ std::string findPlotScript(const std::string& given) {
   if (n > 0) {
     std::string dir(exe, n);
     dir = dir.substr(0, dir.find_last_of('/'));
+    candidates.push_back(dir + "/plot_evaluation.py");  // install space: lib/embedded_stereo/
     candidates.push_back(dir + "/../../../src/embedded_stereo/scripts/plot_evaluation.py");
     candidates.push_back(dir + "/../../scripts/plot_evaluation.py");
   }
