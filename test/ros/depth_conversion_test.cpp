@@ -14,8 +14,10 @@ namespace {
 constexpr double kFx = 500.0, kBaseline = 0.12;
 
 StereoGeometry geometry(cv::Size size) {
-  auto pair = test_fixtures::stereoPair(size.width, size.height, kFx, kFx, 20.0, 20.0, 10.0,
-                                        kBaseline);
+  // Principal point at the centre of the small test images (a calibration whose principal
+  // point lies far outside the image is refused).
+  const double cx = (size.width - 1) / 2.0, cy = (size.height - 1) / 2.0;
+  auto pair = test_fixtures::stereoPair(size.width, size.height, kFx, kFx, cx, cx, cy, kBaseline);
   StereoGeometry g;
   EXPECT_TRUE(stereoGeometryFromCameraInfo(pair.left, pair.right, size, size, &g).ok());
   return g;

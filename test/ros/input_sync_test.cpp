@@ -144,10 +144,22 @@ TEST_P(InputSyncTest, UnpairedMessagesAreCountedAndWarnedAbout) {
   EXPECT_LE(warnings_.size(), 1u) << "throttled";
 }
 
+// A missing input leaves the others unpaired once the queue is full; the stream recovers as
+// soon as the input comes back.
+TEST_P(InputSyncTest, AMissingInputIsCountedAndTheStreamRecovers) {
+  for (int i = 0; i < 8; ++i) left(5000 + i);
+  EXPECT_TRUE(sets_.empty());
+  EXPECT_GE(sync_.statistics().unpaired[0], 3);
+  for (int i = 8; i < 12; ++i) full(5000 + i);
+  EXPECT_EQ(sets_.size(), 4u);
+  EXPECT_EQ(sync_.statistics().resets, 0);
+}
+
 // Approximate sync pairs left and right 5 ms apart; the set comes out once the next frame
 // arrives (a later message could pair better until then).
-TEST_P(InputSyncTest, ApproximateSyncPairsSkewedStampsWhenTheNextFrameArrives) {
-  if (!GetParam()) GTEST_SKIP() << "approximate sync only";
+class ApproximateInputSyncTest : public InputSyncTest {};
+
+TEST_P(ApproximateInputSyncTest, PairsSkewedStampsWhenTheNextFrameArrives) {
   full(6000);
   left(6001);
   right(6001, 0.005);
@@ -159,16 +171,7 @@ TEST_P(InputSyncTest, ApproximateSyncPairsSkewedStampsWhenTheNextFrameArrives) {
   EXPECT_EQ(sets_[2], 6002);
 }
 
-// A missing input leaves the others unpaired once the queue is full; the stream recovers as
-// soon as the input comes back.
-TEST_P(InputSyncTest, AMissingInputIsCountedAndTheStreamRecovers) {
-  for (int i = 0; i < 8; ++i) left(5000 + i);
-  EXPECT_TRUE(sets_.empty());
-  EXPECT_GE(sync_.statistics().unpaired[0], 3);
-  for (int i = 8; i < 12; ++i) full(5000 + i);
-  EXPECT_EQ(sets_.size(), 4u);
-  EXPECT_EQ(sync_.statistics().resets, 0);
-}
+INSTANTIATE_TEST_SUITE_P(Approximate, ApproximateInputSyncTest, ::testing::Values(true));
 
 INSTANTIATE_TEST_SUITE_P(ExactAndApproximate, InputSyncTest, ::testing::Bool(),
                          [](const ::testing::TestParamInfo<bool>& info) {

@@ -28,7 +28,7 @@ struct StereoGeometry {
 // Checks one camera_info against the image it belongs to, as far as the disparity, depth and
 // point-cloud stages use it (its projection P): size given (width, height > 0) and equal to
 // `image_size`, no binning or ROI, every P entry finite, P not all zero, positive focal
-// lengths P[0], P[5] of plausible size (at most 100 image widths) and aspect (within 1:5),
+// lengths P[0], P[5] of plausible size (at most 1000 image widths) and aspect (within 1:5),
 // principal point P[2], P[6] at most one image size outside the image, no skew, last row
 // [0 0 1 0]. `side` ("left", "right") names the camera in the message.
 Status checkCameraInfo(const sensor_msgs::CameraInfo& info, const cv::Size& image_size,

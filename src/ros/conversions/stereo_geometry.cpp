@@ -49,9 +49,9 @@ Status checkPinhole(const double* m, int stride, const std::string& name, const 
   if (!(fx > 0.0) || !(fy > 0.0)) {
     s << "has invalid focal lengths " << name << "[0] = " << fx << ", " << name << "["
       << stride + 1 << "] = " << fy << " (must be positive)";
-  } else if (fx > 100.0 * longest || fy > 100.0 * longest) {
+  } else if (fx > 1000.0 * longest || fy > 1000.0 * longest) {
     s << "has implausible focal lengths " << name << "[0] = " << fx << ", " << name << "["
-      << stride + 1 << "] = " << fy << " (over 100 image widths)";
+      << stride + 1 << "] = " << fy << " (over 1000 image widths)";
   } else if (fx > 5.0 * fy || fy > 5.0 * fx) {
     s << "has implausible focal lengths " << name << "[0] = " << fx << ", " << name << "["
       << stride + 1 << "] = " << fy << " (aspect beyond 1:5)";
