@@ -98,6 +98,7 @@ file(GLOB BENCH_SOURCES ${PROJECT_SOURCE_DIR}/benchmark/*.cpp)
 if(BENCH_SOURCES)
   add_executable(stereo_benchmark ${BENCH_SOURCES})
   target_link_libraries(stereo_benchmark embedded_stereo_backends ${OpenCV_LIBRARIES})
+  add_dependencies(stereo_benchmark fpga_emulator)  # the FPGA section runs it
 endif()
 
 # ---- install: everything a user runs, so that a released package (bloom, Debian) runs its
@@ -113,6 +114,8 @@ endforeach()
 if(TARGET stereo_benchmark)
   install(TARGETS stereo_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
+install(TARGETS fpga_emulator RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES ${FPGA_INTERFACE_HEADER} DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/embedded_stereo/hw)
 # The plot script `evaluate` runs and the demo (`rosrun embedded_stereo run_demo`).
 catkin_install_python(PROGRAMS ${REAL_SOURCE}/scripts/plot_evaluation.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -137,7 +140,9 @@ if(CATKIN_ENABLE_TESTING)
   find_package(std_srvs REQUIRED)  # rosbag play's pause service, used by the rostest nodes
   include_directories(${std_srvs_INCLUDE_DIRS})
   set(TEST_DEFS EMBEDDED_STEREO_SHARED_DATA="${EMBEDDED_STEREO_SHARED_DATA}"
-                EMBEDDED_STEREO_SOURCE_DIR="${EMBEDDED_STEREO_REAL_SOURCE_DIR}")
+                EMBEDDED_STEREO_SOURCE_DIR="${EMBEDDED_STEREO_REAL_SOURCE_DIR}"
+                EMBEDDED_STEREO_FPGA_EMULATOR="$<TARGET_FILE:fpga_emulator>"
+                EMBEDDED_STEREO_FPGA_VERILOG_INCLUDE="${FPGA_INTERFACE_VERILOG}")
   file(GLOB TEST_SUPPORT ${PROJECT_SOURCE_DIR}/test/support/*.cpp)
   add_library(embedded_stereo_test_support ${TEST_SUPPORT} test/support/test_data.h)
   set_target_properties(embedded_stereo_test_support PROPERTIES LINKER_LANGUAGE CXX)
@@ -150,7 +155,7 @@ if(CATKIN_ENABLE_TESTING)
       catkin_add_gtest(${name} ${t})
       target_link_libraries(${name} embedded_stereo_test_support embedded_stereo_ros
                             ${TOOLS_LIB} ${catkin_LIBRARIES} gtest_main)
-      add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
+      add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp fpga_emulator)
     endforeach()
   endforeach()
   # rostests: nodes they need are in test/rostest/*_node.cpp (built as executables).

@@ -3,7 +3,7 @@
   <name>embedded_stereo</name>
   <version>0.1.0</version>
   <description>
-    Stereo depth for robots: rectification, SAD block matching on the CPU (and later an FPGA),
+    Stereo depth for robots: rectification, SAD block matching on the CPU or an FPGA device,
     confidence filtering, disparity, REP 118 depth images and PointCloud2. Topic-compatible
     with stereo_image_proc.
   </description>
@@ -30,6 +30,8 @@
   <depend>yaml-cpp</depend>
 
   <build_depend>message_generation</build_depend>
+  <!-- hw/generate_interface.py: the FPGA interface from hw/registers.yaml -->
+  <build_depend>python3-yaml</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rostopic</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -1,7 +1,8 @@
 // Speed of our SAD matcher against OpenCV's StereoBM in the same process (issue 2 benchmark),
-// and the cost of the confidence filter relative to matching. Not a test: it prints a table.
+// the cost of the confidence filter relative to matching, and the FPGA offload (modelled
+// hardware frame rate, host-side cost; fpga_offload.cpp). Not a test: it prints tables.
 //
-//   stereo_benchmark [--repeat N]      (N timed frames per measurement, default 15)
+//   stereo_benchmark [--repeat N] [--fpga-only]   (N timed frames per measurement, default 15)
 //
 // Ours: CpuBackend, prefilter none, subpixel off, no checks: plain winner-take-all SAD, which
 // still produces the whole evidence (best and second-best cost and disparity, right-view
@@ -27,6 +28,7 @@
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/core/confidence_filter.h"
 #include "embedded_stereo/core/sad_matcher.h"
+#include "fpga_offload.h"
 
 namespace embedded_stereo {
 namespace {
@@ -236,11 +238,14 @@ void runConfidenceCosts(const BenchmarkCase& c, int repeat) {
 int main(int argc, char** argv) {
   using embedded_stereo::BenchmarkCase;
   int repeat = 15;
+  bool fpga_only = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
       repeat = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--fpga-only") == 0) {
+      fpga_only = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--repeat N]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--fpga-only]\n", argv[0]);
       return 2;
     }
   }
@@ -258,8 +263,18 @@ int main(int argc, char** argv) {
   std::printf("%-9s %5s %7s %-7s | %8s %8s %6s | %8s %8s %6s\n", "size", "range", "window",
               "threads", "ours", "BM", "ratio", "ours cpu", "BM cpu", "ratio");
   for (bool single_thread : {true, false}) {
+    if (fpga_only) break;
     for (const BenchmarkCase& c : cases) embedded_stereo::runMatchingCase(c, single_thread, repeat);
   }
-  embedded_stereo::runConfidenceCosts(cases[1], repeat);
+  if (!fpga_only) embedded_stereo::runConfidenceCosts(cases[1], repeat);
+  embedded_stereo::runFpgaOffload(
+      {{"352x288/32/7x7 plain SAD", 352, 288, 32, 7, false},
+       {"640x480/64/9x9 plain SAD", 640, 480, 64, 9, false},
+       {"640x480/64/9x9 defaults", 640, 480, 64, 9, true}},
+      repeat, [](int width, int height, cv::Mat* left, cv::Mat* right) {
+        const embedded_stereo::StereoPair pair = embedded_stereo::makePair(width, height);
+        *left = pair.left;
+        *right = pair.right;
+      });
   return 0;
 }

@@ -23,7 +23,30 @@ target_include_directories(embedded_stereo_core PUBLIC ${PROJECT_SOURCE_DIR}/inc
 target_compile_definitions(embedded_stereo_core PRIVATE ${CORE_SIMD_DEFINITIONS})
 target_link_libraries(embedded_stereo_core ${OpenCV_LIBRARIES} yaml-cpp)
 
+# The FPGA device interface, generated from its one description (hw/registers.yaml) at build
+# time: the C++ header of the driver and the device model, and the RTL core's Verilog include.
+# Debian's python3 (PyYAML) runs the generator, not whatever python3 comes first on PATH.
+set(EMBEDDED_STEREO_GENERATED_DIR ${CMAKE_BINARY_DIR}/embedded_stereo_generated)
+set(FPGA_INTERFACE_HEADER ${EMBEDDED_STEREO_GENERATED_DIR}/include/embedded_stereo/hw/fpga_interface.h)
+set(FPGA_INTERFACE_VERILOG ${EMBEDDED_STEREO_GENERATED_DIR}/hw/fpga_interface.vh)
+add_custom_command(
+  OUTPUT ${FPGA_INTERFACE_HEADER} ${FPGA_INTERFACE_VERILOG}
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/hw/generate_interface.py
+          --spec ${PROJECT_SOURCE_DIR}/hw/registers.yaml
+          --cpp ${FPGA_INTERFACE_HEADER} --verilog ${FPGA_INTERFACE_VERILOG}
+  DEPENDS ${PROJECT_SOURCE_DIR}/hw/registers.yaml ${PROJECT_SOURCE_DIR}/hw/generate_interface.py
+  COMMENT "Generating the FPGA interface from hw/registers.yaml")
+add_custom_target(embedded_stereo_fpga_interface DEPENDS ${FPGA_INTERFACE_HEADER} ${FPGA_INTERFACE_VERILOG})
+
+# Backends: the interface, the CPU backend and the FPGA backend with its driver, links and
+# device model (src/backends/fpga/); *_main.cpp files are programs, not library code.
 file(GLOB_RECURSE BACKEND_SOURCES ${PROJECT_SOURCE_DIR}/src/backends/*.cpp)
-list(FILTER BACKEND_SOURCES EXCLUDE REGEX "/plugins/")
+list(FILTER BACKEND_SOURCES EXCLUDE REGEX "/plugins/|_main\\.cpp$")
 add_library(embedded_stereo_backends ${BACKEND_SOURCES})
-target_link_libraries(embedded_stereo_backends embedded_stereo_core)
+add_dependencies(embedded_stereo_backends embedded_stereo_fpga_interface)
+target_include_directories(embedded_stereo_backends PUBLIC ${EMBEDDED_STEREO_GENERATED_DIR}/include)
+target_link_libraries(embedded_stereo_backends embedded_stereo_core rt)
+
+# fpga_emulator: the device served on a shared-memory file (shm:NAME).
+add_executable(fpga_emulator ${PROJECT_SOURCE_DIR}/src/backends/fpga/fpga_emulator_main.cpp)
+target_link_libraries(fpga_emulator embedded_stereo_backends)

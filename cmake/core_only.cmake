@@ -18,7 +18,9 @@ add_library(embedded_stereo_test_support ${TEST_SUPPORT} ${PROJECT_SOURCE_DIR}/t
 set_target_properties(embedded_stereo_test_support PROPERTIES LINKER_LANGUAGE CXX)
 target_compile_definitions(embedded_stereo_test_support PUBLIC
   EMBEDDED_STEREO_SHARED_DATA="${EMBEDDED_STEREO_REAL_SOURCE_DIR}/../shared/data"
-  EMBEDDED_STEREO_SOURCE_DIR="${EMBEDDED_STEREO_REAL_SOURCE_DIR}")
+  EMBEDDED_STEREO_SOURCE_DIR="${EMBEDDED_STEREO_REAL_SOURCE_DIR}"
+  EMBEDDED_STEREO_FPGA_EMULATOR="$<TARGET_FILE:fpga_emulator>"
+                EMBEDDED_STEREO_FPGA_VERILOG_INCLUDE="${FPGA_INTERFACE_VERILOG}")
 target_link_libraries(embedded_stereo_test_support embedded_stereo_backends ${OpenCV_LIBRARIES})
 foreach(layer core backends)
   file(GLOB_RECURSE LAYER_TESTS ${PROJECT_SOURCE_DIR}/test/${layer}/*_test.cpp)
@@ -33,4 +35,5 @@ file(GLOB BENCH_SOURCES ${PROJECT_SOURCE_DIR}/benchmark/*.cpp)
 if(BENCH_SOURCES)
   add_executable(stereo_benchmark ${BENCH_SOURCES})
   target_link_libraries(stereo_benchmark embedded_stereo_backends ${OpenCV_LIBRARIES})
+  add_dependencies(stereo_benchmark fpga_emulator)  # the FPGA section runs it
 endif()

@@ -73,7 +73,7 @@ programs() {
       *devel*|*/src/embedded_stereo*) echo "a devel or source path leaks in: $ROS_PACKAGE_PATH"; exit 1 ;;
     esac
     for program in stereo_match evaluate make_stereo_bag record_outputs stereo_benchmark \
-                   plot_evaluation.py run_demo; do
+                   plot_evaluation.py run_demo fpga_emulator; do
       path=$(catkin_find --libexec embedded_stereo "$program" | head -1)
       [[ -x "$path" && "$path" == "'"$INSTALL"'"/* ]] || { echo "$program is not installed"; exit 1; }
       echo "$program: $path"
@@ -93,6 +93,7 @@ share = rospkg.RosPack().get_path(\"embedded_stereo\")
 for xml_file in (\"nodelet_plugins.xml\", \"backend_plugins.xml\"):
     for library in m.parse(share + \"/\" + xml_file).getElementsByTagName(\"library\"):
         print(xml_file, library.getAttribute(\"path\"))"
+    [[ -f "'"$INSTALL"'/include/embedded_stereo/hw/fpga_interface.h" ]] || { echo "the generated FPGA header is not installed"; exit 1; }
     for library in libembedded_stereo_nodelets.so libembedded_stereo_backend_plugins.so; do
       [[ -f "'"$INSTALL"'/lib/$library" ]] || { echo "$library is not installed"; exit 1; }
     done'

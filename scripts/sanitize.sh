@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The sanitizer net (issue 7): builds embedded_stereo with AddressSanitizer and
 # UndefinedBehaviorSanitizer in a workspace of its own and runs, in that build,
-#   1. every gtest of the ROS-free layers (test/core, test/backends);
+#   1. every gtest of the ROS-free layers (test/core, test/backends: the FPGA device model, its
+#      driver and fpga_emulator processes included);
 #   2. the fuzz run of the tools' readers (tool_readers_fuzz_test) with
 #      EMBEDDED_STEREO_FUZZ_ITERATIONS inputs per reader (default 2000), seeded;
 #   3. the hardening rostest (test/rostest/hardening.test), the nodelet manager started with
@@ -35,7 +36,7 @@ OPTIMIZE="-O1 -g1 -Wno-maybe-uninitialized"
 mapfile -t CORE_TESTS < <(find "$REPO/test/core" "$REPO/test/backends" -name '*_test.cpp' -printf '%f\n' |
                            sed 's/\.cpp$//' | sort)
 TARGETS=("${CORE_TESTS[@]}" tool_readers_fuzz_test hardening_test_node embedded_stereo_nodelets
-         embedded_stereo_backend_plugins)
+         embedded_stereo_backend_plugins fpga_emulator)
 
 echo "== sanitize: build (workspace $WS)"
 if ! EMBEDDED_STEREO_WS="$WS" bash "$REPO/scripts/build.sh" -DCMAKE_BUILD_TYPE=Sanitize \

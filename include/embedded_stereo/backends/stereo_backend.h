@@ -3,7 +3,9 @@
 // pluginlib (base class "embedded_stereo::StereoBackend").
 #pragma once
 
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -32,6 +34,18 @@ struct BackendCapabilities {
   std::vector<Subpixel> subpixel{Subpixel::kOff, Subpixel::kEquiangular, Subpixel::kParabola};
 };
 
+// Settings a backend takes once, before configure(), by name (values as text): the FPGA
+// backend's device, fallback and device_timeout. The CPU backend takes none.
+using BackendSettings = std::map<std::string, std::string>;
+
+// A backend's health for diagnostics: level, a one-line summary and named values.
+struct BackendStatus {
+  enum Level { kOk = 0, kWarn = 1, kError = 2 };
+  Level level = kOk;
+  std::string summary = "ok";
+  std::vector<std::pair<std::string, std::string>> values;
+};
+
 class StereoBackend {
  public:
   StereoBackend() = default;
@@ -40,6 +54,10 @@ class StereoBackend {
   StereoBackend& operator=(const StereoBackend&) = delete;
 
   virtual BackendCapabilities capabilities() const = 0;
+
+  // Applies backend-specific settings (call once, before configure()); an unknown name or a
+  // bad value is an error naming it.
+  Status initialize(const BackendSettings& settings) { return onInitialize(settings); }
 
   // Validates the options (validate() plus the capabilities) and applies them; on error the
   // backend keeps its previous configuration.
@@ -53,7 +71,16 @@ class StereoBackend {
   const MatcherOptions& options() const { return options_; }
   const EvidenceRequest& request() const { return request_; }
 
+  // Health and counters (the CPU backend: always ok). May be called from another thread.
+  virtual BackendStatus status() const { return BackendStatus(); }
+
  protected:
+  // Called by initialize(); the default takes no settings.
+  virtual Status onInitialize(const BackendSettings& settings) {
+    if (settings.empty()) return Status::Ok();
+    return Status::Error("backend '" + capabilities().name + "' takes no setting '" +
+                         settings.begin()->first + "'");
+  }
   // Called by configure() after validation against the capabilities.
   virtual Status onConfigure(const MatcherOptions& options, const EvidenceRequest& request) = 0;
 

@@ -10,7 +10,7 @@
 #include "embedded_stereo/core/confidence/confidence_checks.h"
 #include "embedded_stereo/core/confidence/disparity_fill.h"
 #include "embedded_stereo/core/confidence/speckle_filter.h"
-#include "row_dispatch.h"
+#include "embedded_stereo/core/row_dispatch.h"
 
 namespace embedded_stereo {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "row_dispatch.h"
+#include "embedded_stereo/core/row_dispatch.h"
 
 namespace embedded_stereo {
 

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "row_dispatch.h"
+#include "embedded_stereo/core/row_dispatch.h"
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #include <immintrin.h>

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "row_dispatch.h"
+#include "embedded_stereo/core/row_dispatch.h"
 
 namespace embedded_stereo {
 

@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "row_dispatch.h"
+#include "embedded_stereo/core/row_dispatch.h"
 
 namespace embedded_stereo {
 

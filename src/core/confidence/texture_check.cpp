@@ -1,6 +1,6 @@
 #include "embedded_stereo/core/confidence/confidence_checks.h"
 
-#include "row_dispatch.h"
+#include "embedded_stereo/core/row_dispatch.h"
 
 namespace embedded_stereo {
 

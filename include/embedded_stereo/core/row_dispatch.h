@@ -1,5 +1,6 @@
-// Run-time dispatch of the confidence row loops: GCC on x86 compiles each marked function
-// twice (AVX2 and the baseline) and picks one at load time (ifunc), without -march flags.
+// Run-time dispatch of row loops (the confidence checks, the FPGA driver's unpacking): GCC on
+// x86 compiles each marked function twice (AVX2 and the baseline) and picks one at load time
+// (ifunc), without -march flags.
 // Both clones give identical results (no FMA contraction: the AVX2 clone does not enable FMA).
 #pragma once
 

@@ -1,0 +1,147 @@
+// The FPGA offload in the benchmark: the frame rate the M6 hardware would reach (the timing
+// model of docs/fpga_interface.md), next to the CPU backend measured here, and the host-side
+// cost of an FPGA frame (packing and uploading the bands, the wait, reading back, checking
+// and converting the results), measured as the CPU time of the calling thread while
+// fpga_emulator (another process) plays the device over shared memory.
+#include "fpga_offload.h"
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstdio>
+#include <ctime>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "embedded_stereo/backends/cpu_backend.h"
+#include "embedded_stereo/backends/fpga_backend.h"
+#include "embedded_stereo/hw/fpga_interface.h"
+
+namespace embedded_stereo {
+namespace {
+
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+double wallMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+std::string statusValue(const BackendStatus& s, const std::string& key) {
+  for (const auto& kv : s.values)
+    if (kv.first == key) return kv.second;
+  return "?";
+}
+
+// fpga_emulator beside this executable, serving shm:NAME until stopped.
+class Emulator {
+ public:
+  explicit Emulator(const std::string& name) {
+    char self[4096];
+    const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
+    std::string dir = n > 0 ? std::string(self, n) : "";
+    dir = dir.substr(0, dir.find_last_of('/'));
+    const std::string path = dir + "/fpga_emulator", device = "shm:" + name;
+    std::fflush(stdout);  // the child must not print what this process has buffered
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::freopen("/dev/null", "w", stdout);
+      ::execl(path.c_str(), path.c_str(), "--device", device.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    for (int i = 0; i < 300 && ::access(("/dev/shm/" + name + ".irq").c_str(), F_OK) != 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ~Emulator() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+}  // namespace
+
+void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
+                    const std::function<void(int, int, cv::Mat*, cv::Mat*)>& make_pair) {
+  const std::string name = "embedded_stereo_benchmark_" + std::to_string(::getpid());
+  Emulator emulator(name);
+  std::printf("\nFPGA offload (hw/registers.yaml: %d disparities a cycle at 50 MHz, SRAM 80 MHz, "
+              "16-bit CPU bus 37 ns a word). Host: CPU time of the calling thread per frame, the FPGA "
+              "backend over shm\n(fpga_emulator, another process) and the CPU backend on one thread, "
+              "frames alternating, medians. FPGA host: the whole compute(); driving: all of it but the "
+              "conversion\nof the results to MatchingEvidence (upload, registers, wait, read-back "
+              "through the checksum); %% of the CPU backend's one-thread matching time:\n",
+              fpga::limits::kParallelDisparities);
+  std::printf("  %-28s | %9s %8s %8s | %9s %9s | %9s %6s | %8s %6s | %8s\n", "case", "hw fps", "device", "bus",
+              "cpu 1t", "cpu all", "fpga host", "%", "driving", "%", "convert");
+  for (const FpgaCase& c : cases) {
+    cv::Mat left, right;
+    make_pair(c.width, c.height, &left, &right);
+    MatcherOptions o;
+    o.window_size = c.window_size;
+    o.disparity_range = c.disparity_range;
+    o.prefilter = c.defaults ? Prefilter::kSobelX : Prefilter::kNone;
+    o.subpixel = c.defaults ? Subpixel::kEquiangular : Subpixel::kOff;
+    FpgaBackend fpga;
+    Status s = fpga.initialize({{"device", "shm:" + name}, {"fallback", "none"}, {"device_timeout", "10"}});
+    if (s.ok()) s = fpga.configure(o);
+    CpuBackend cpu, cpu_all;
+    o.threads = 1;
+    if (s.ok()) s = cpu.configure(o);
+    o.threads = 0;
+    if (s.ok()) s = cpu_all.configure(o);
+    MatchingEvidence fpga_evidence, cpu_evidence;
+    std::vector<double> host, driving, convert, one, all;
+    for (int i = 0; i < repeat + 2 && s.ok(); ++i) {
+      double t0 = threadCpuMs();
+      s = fpga.compute(left, right, &fpga_evidence);
+      const double fpga_ms = threadCpuMs() - t0;
+      if (s.ok() && fpga_evidence.backend != "fpga") s = Status::Error("a frame was not from the device");
+      const BackendStatus status = fpga.status();
+      t0 = threadCpuMs();
+      cpu.compute(left, right, &cpu_evidence);
+      const double one_ms = threadCpuMs() - t0;
+      const double w0 = wallMs();
+      cpu_all.compute(left, right, &cpu_evidence);
+      const double all_ms = wallMs() - w0;
+      if (i < 2) continue;  // warm-up
+      const double convert_ms = std::atof(statusValue(status, "of it converting them to evidence (ms)").c_str());
+      host.push_back(fpga_ms);
+      driving.push_back(fpga_ms - convert_ms);
+      convert.push_back(convert_ms);
+      one.push_back(one_ms);
+      all.push_back(all_ms);
+    }
+    if (!s.ok()) {
+      std::printf("  %-28s | fpga failed: %s\n", c.label, s.message().c_str());
+      continue;
+    }
+    const BackendStatus status = fpga.status();
+    const double host_ms = median(host), one_ms = median(one), driving_ms = median(driving);
+    std::printf("  %-28s | %9s %5s ms %5s ms | %6.2f ms %6.2f ms | %6.2f ms %5.1f%% | %5.2f ms %5.1f%% | %5.2f ms\n",
+                c.label, statusValue(status, "modelled hardware frame rate (Hz)").c_str(),
+                statusValue(status, "modelled device time (ms)").c_str(),
+                statusValue(status, "modelled CPU bus time (ms)").c_str(), one_ms, median(all), host_ms,
+                100.0 * host_ms / one_ms, driving_ms, 100.0 * driving_ms / one_ms, median(convert));
+  }
+}
+
+}  // namespace embedded_stereo

@@ -1,0 +1,139 @@
+# The FPGA stereo device of embedded_stereo: the one description of its registers, memory
+# layout, result words, limits and timing model. hw/generate_interface.py turns it into the
+# C++ header the driver uses (embedded_stereo/hw/fpga_interface.h, at build time), the Verilog
+# include of the RTL core (fpga_interface.vh, at build time) and docs/fpga_interface.md
+# (committed; test/backends/fpga_interface_test.cpp fails when any of them disagrees with
+# this file). Never edit the generated files: edit this one.
+#
+# Modelled on the Eyebot M6 (thesis 2.4-2.5): the CPU reaches the FPGA through 32 device IDs
+# of a 20-bit address space, each a 64 KB region of 16-bit words; the FPGA's 1 MB external
+# SRAM holds 2^19 words of 18 bits, of which the CPU and the core use the low 16 (data) bits.
+
+device:
+  name: embedded_stereo SAD core
+  magic: 0x5AD5            # IDENTITY_MAGIC: anything else is not this device
+  version: 1               # IDENTITY_VERSION: the driver accepts exactly this version
+  device_id: 12            # the M6 CPU bus device ID the core answers on (0..31)
+  register_words: 32768    # the device's 64 KB region of 16-bit words
+  sram_words: 524288       # external SRAM, 18-bit words (16 data bits + 2 parity bits)
+  sram_word_bits: 18
+
+# What the core can do; derived from the S3E500's resources in docs/fpga_interface.md.
+limits:
+  max_width: 640           # line buffers in block RAM (see the derivation)
+  min_window: 3
+  max_window: 11           # odd sizes 3..11
+  max_range: 128           # disparities searched per pixel
+  min_min_disparity: -128
+  max_max_disparity: 255
+  parallel_disparities: 16 # SAD lanes: disparities costed per logic cycle
+  prefilters: [none, xsobel]
+
+# The timing model of the device model (and of the RTL core, issue 10).
+timing:
+  logic_clock_hz: 50000000     # M6CLK (thesis 2.1)
+  sram_clock_hz: 80000000      # MEMCLK, highest stable setting of the first PCB (thesis Table 2-4)
+  sram_batch: 12               # requests batched per read/write switch (thesis eq. 2.1, Table 2-2)
+  cpu_bus_word_ns: 37          # one 16-bit CPU bus access, four PXA255 memory clocks (thesis 2.4.2)
+  row_latency_cycles: 32       # pipeline fill per output row (line buffers, adder trees, comparators)
+  start_cycles: 64             # register read-in and band set-up per run
+
+# Registers: offsets in 16-bit words from the start of the device region. access: ro (the
+# host only reads), rw (the host writes, the device reads), wc (write 1 to act; reads 0).
+registers:
+  - {name: IDENTITY_MAGIC, offset: 0x00, access: ro, description: "0x5AD5 on this device"}
+  - {name: IDENTITY_VERSION, offset: 0x01, access: ro, description: "interface version (device.version)"}
+  - name: CAPABILITIES
+    offset: 0x02
+    access: ro
+    description: "what the core computes"
+    fields:
+      - {name: PREFILTER_NONE, bit: 0, description: "matches grey levels as they are"}
+      - {name: PREFILTER_XSOBEL, bit: 1, description: "x-Sobel prefilter clamped to +-PREFILTER_CAP (as StereoBM)"}
+      - {name: RIGHT_VIEW, bit: 2, description: "right-view disparity in result word 1"}
+      - {name: SECOND_BEST, bit: 3, description: "second best outside best +-1 in result words 0 and 3"}
+      - {name: NEIGHBOUR_COSTS, bit: 4, description: "costs at best-1 and best+1 in result words 4 and 5 (RESULT_WORDS 6)"}
+  - {name: LIMIT_MAX_WIDTH, offset: 0x03, access: ro, description: "widest input row, pixels (limits.max_width)"}
+  - {name: LIMIT_MAX_RANGE, offset: 0x04, access: ro, description: "most disparities per pixel (limits.max_range)"}
+  - {name: LIMIT_WINDOWS, offset: 0x05, access: ro, description: "bit k set: window 2k+1 supported"}
+  - {name: LIMIT_PARALLEL, offset: 0x06, access: ro, description: "disparities costed per logic cycle"}
+  - name: CONTROL
+    offset: 0x08
+    access: wc
+    description: "commands; the device clears RESET and START when it has taken them"
+    fields:
+      - {name: RESET, bit: 0, description: "abort any run, clear STATUS and the interrupt"}
+      - {name: START, bit: 1, description: "run one band with the registers below"}
+      - {name: IRQ_ENABLE, bit: 2, description: "raise the interrupt when a run ends (kept while set)"}
+      - {name: IRQ_ACK, bit: 3, description: "clear IRQ_PENDING"}
+  - name: STATUS
+    offset: 0x09
+    access: ro
+    description: "state of the core"
+    fields:
+      - {name: BUSY, bit: 0, description: "a run is in progress"}
+      - {name: DONE, bit: 1, description: "the last run finished; results, RESULT_FRAME_ID and RESULT_CHECKSUM valid"}
+      - {name: ERROR, bit: 2, description: "the last run was refused or failed; ERROR_CODE says why"}
+      - {name: IRQ_PENDING, bit: 3, description: "a run ended and IRQ_ENABLE was set; cleared by IRQ_ACK"}
+      - {name: ERROR_CODE, bit: 8, width: 8, description: "see error_codes"}
+  - {name: FRAME_ID, offset: 0x0A, access: rw, description: "the host's tag of the run"}
+  - {name: RESULT_FRAME_ID, offset: 0x0B, access: ro, description: "FRAME_ID of the run the results belong to"}
+  - {name: WIDTH, offset: 0x0C, access: rw, description: "pixels per input row"}
+  - {name: HEIGHT, offset: 0x0D, access: rw, description: "input rows of the band"}
+  - {name: STRIDE, offset: 0x0E, access: rw, description: "words between input rows (two 8-bit pixels a word)"}
+  - {name: WINDOW, offset: 0x0F, access: rw, description: "side of the SAD window, odd"}
+  - {name: MIN_DISPARITY, offset: 0x10, access: rw, description: "smallest disparity searched, signed 16 bits"}
+  - {name: RANGE, offset: 0x11, access: rw, description: "disparities searched"}
+  - {name: PREFILTER, offset: 0x12, access: rw, description: "0 none, 1 x-Sobel"}
+  - {name: PREFILTER_CAP, offset: 0x13, access: rw, description: "clamp of the x-Sobel response, 1..63"}
+  - {name: OUTPUT_FIRST_ROW, offset: 0x14, access: rw, description: "first band row with results; the window (and the prefilter's row above and below) must stay inside the band: the prefilter repeats the band's first and last rows, which is right only at the image's own edges"}
+  - {name: OUTPUT_ROWS, offset: 0x15, access: rw, description: "band rows with results"}
+  - {name: RESULT_WORDS, offset: 0x16, access: rw, description: "result words a pixel: 6, or 4 without the neighbour costs (words 4 and 5; the host needs them for subpixel refinement only)"}
+  - {name: LEFT_BASE_LO, offset: 0x18, access: rw, description: "SRAM word address of the left band, bits 0-15"}
+  - {name: LEFT_BASE_HI, offset: 0x19, access: rw, description: "bits 16-18"}
+  - {name: RIGHT_BASE_LO, offset: 0x1A, access: rw, description: "SRAM word address of the right band, bits 0-15"}
+  - {name: RIGHT_BASE_HI, offset: 0x1B, access: rw, description: "bits 16-18"}
+  - {name: RESULT_BASE_LO, offset: 0x1C, access: rw, description: "SRAM word address of the results, bits 0-15"}
+  - {name: RESULT_BASE_HI, offset: 0x1D, access: rw, description: "bits 16-18"}
+  - {name: RESULT_CHECKSUM_LO, offset: 0x20, access: ro, description: "Fletcher-32 of the result words of the run, bits 0-15"}
+  - {name: RESULT_CHECKSUM_HI, offset: 0x21, access: ro, description: "bits 16-31"}
+  - {name: CYCLES_LO, offset: 0x22, access: ro, description: "logic clock cycles of the last run (timing model), bits 0-15"}
+  - {name: CYCLES_HI, offset: 0x23, access: ro, description: "bits 16-31"}
+  - {name: RUNS_DONE, offset: 0x24, access: ro, description: "runs finished since power-up (wraps)"}
+  - {name: RUNS_FAILED, offset: 0x25, access: ro, description: "runs ended with ERROR since power-up (wraps)"}
+  - {name: RESETS, offset: 0x26, access: ro, description: "RESET commands taken since power-up (wraps)"}
+  - {name: SCRATCH, offset: 0x27, access: rw, description: "free for the host (tests)"}
+
+error_codes:
+  - {name: NONE, value: 0, description: "no error"}
+  - {name: BAD_GEOMETRY, value: 1, description: "WIDTH, HEIGHT, STRIDE or the output rows out of range"}
+  - {name: BAD_WINDOW, value: 2, description: "WINDOW not an odd size the core has"}
+  - {name: BAD_RANGE, value: 3, description: "RANGE or MIN_DISPARITY out of range"}
+  - {name: BAD_PREFILTER, value: 4, description: "PREFILTER or PREFILTER_CAP not supported"}
+  - {name: BAD_MEMORY, value: 5, description: "a buffer leaves the SRAM or buffers overlap"}
+  - {name: BAD_RESULT_WORDS, value: 6, description: "RESULT_WORDS neither 4 nor 6"}
+
+# The band in SRAM and the results, per output pixel. Each result row is RESULT_WORDS planes
+# of WIDTH words, one per result word: word k of pixel x in result row j is at
+# RESULT_BASE + (j * RESULT_WORDS + k) * WIDTH + x. The host reads a row as one run in address
+# order (each word once, through the checksum) and converts each plane with vector
+# instructions while the row is in its cache.
+memory:
+  pixels_per_word: 2           # input pixels: bits 0-7 the even column, bits 8-15 the odd one
+  result_words_per_pixel: 6    # planes of WIDTH words in each result row (RESULT_WORDS 6)
+  result_words_without_neighbour_costs: 4  # RESULT_WORDS 4: words 0-3 only
+  no_cost: 0xFFFF              # a cost word that holds no candidate
+  result_words:
+    - name: INDICES
+      word: 0
+      fields:
+        - {name: BEST_INDEX, bit: 0, width: 8, description: "1 + (best disparity - MIN_DISPARITY); 0: no candidate"}
+        - {name: SECOND_INDEX, bit: 8, width: 8, description: "1 + (second best outside best +-1 - MIN_DISPARITY); 0: none"}
+    - name: RIGHT
+      word: 1
+      fields:
+        - {name: RIGHT_INDEX, bit: 0, width: 8, description: "1 + (right-view disparity at right column x - MIN_DISPARITY); 0: none"}
+    - {name: BEST_COST, word: 2, description: "SAD of the best match (no_cost: none)"}
+    - {name: SECOND_COST, word: 3, description: "SAD of the second best outside best +-1"}
+    - {name: COST_MINUS, word: 4, description: "SAD at best - 1 (no_cost: not searched or no candidate); RESULT_WORDS 6 only"}
+    - {name: COST_PLUS, word: 5, description: "SAD at best + 1; RESULT_WORDS 6 only"}

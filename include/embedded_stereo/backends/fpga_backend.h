@@ -1,0 +1,44 @@
+// The FPGA backend ("embedded_stereo/fpga"): SAD matching offloaded to the FPGA device of
+// hw/registers.yaml, with the CPU backend as the fallback that loses no frame. The device is
+// a board (uio:/dev/uioN), the fpga_emulator process (shm:NAME) or the emulator's device
+// in-process (model); the driver is the same for all three.
+//
+// Every frame gives evidence equal bit for bit to the CPU backend's: from the device, or,
+// when the device fails (no interrupt within device_timeout, a refused run, results of
+// another run or with a wrong checksum, the device gone), from the fallback, after a reset of
+// the core. A device that is gone is probed again with back-off (0.5 s doubling to 30 s) and
+// used again once it answers. With fallback "none" a failed frame is an error, never output.
+#pragma once
+
+#include <memory>
+
+#include "embedded_stereo/backends/stereo_backend.h"
+
+namespace embedded_stereo {
+
+class FpgaBackend : public StereoBackend {
+ public:
+  FpgaBackend();
+  ~FpgaBackend() override;
+
+  // What the device computes: windows 3..11, up to 128 disparities in -128..255, prefilter
+  // none or xsobel, 8-bit grey; subpixel and texture are computed on the host.
+  BackendCapabilities capabilities() const override;
+  Status compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
+                 MatchingEvidence* evidence) override;
+  // OK on the device, WARN on the fallback, ERROR with neither; fault counts, frames on
+  // each, the frame rate the hardware would reach (timing model).
+  BackendStatus status() const override;
+
+ protected:
+  // Settings: device (model), fallback (embedded_stereo/cpu or none), device_timeout
+  // (seconds per band, > 0; 1.0).
+  Status onInitialize(const BackendSettings& settings) override;
+  Status onConfigure(const MatcherOptions& options, const EvidenceRequest& request) override;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace embedded_stereo

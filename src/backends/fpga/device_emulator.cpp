@@ -1,0 +1,137 @@
+#include "device_emulator.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include "timing_model.h"
+
+namespace embedded_stereo {
+namespace fpga {
+
+Status FaultInjection::add(const std::string& spec) {
+  if (spec == "identity") {
+    wrong_identity = true;
+    return Status::Ok();
+  }
+  const auto colon = spec.find(':');
+  const std::string kind = spec.substr(0, colon);
+  int* target = kind == "hang" ? &hang_every : kind == "checksum" ? &checksum_every
+              : kind == "bitflip" ? &bitflip_every : kind == "exit" ? &exit_every
+              : kind == "slow" ? &slow_ms : nullptr;
+  if (!target || colon == std::string::npos) {
+    return Status::Error("fault '" + spec + "': use hang:N, checksum:N, bitflip:N, exit:N, slow:MS or identity");
+  }
+  char* end = nullptr;
+  const long n = std::strtol(spec.c_str() + colon + 1, &end, 10);
+  if (*end != '\0' || n < 1 || n > 1000000) {
+    return Status::Error("fault '" + spec + "': the number must be a whole number >= 1");
+  }
+  *target = static_cast<int>(n);
+  return Status::Ok();
+}
+
+bool FaultInjection::any() const {
+  return hang_every || checksum_every || bitflip_every || exit_every || slow_ms || wrong_identity;
+}
+
+DeviceEmulator::DeviceEmulator(DeviceMemory memory, FaultInjection faults)
+    : memory_(memory), faults_(faults) {}
+
+void DeviceEmulator::powerUp() {
+  for (uint32_t i = 0; i < kRegisterWords; ++i) memory_.write(i, 0);
+  memory_.write(reg::IDENTITY_MAGIC, faults_.wrong_identity ? static_cast<uint16_t>(~kMagic) : kMagic);
+  memory_.write(reg::IDENTITY_VERSION, kVersion);
+  memory_.write(reg::CAPABILITIES,
+                (limits::kPrefilterNone ? bits::CAPABILITIES_PREFILTER_NONE : 0) |
+                    (limits::kPrefilterXSobel ? bits::CAPABILITIES_PREFILTER_XSOBEL : 0) |
+                    bits::CAPABILITIES_RIGHT_VIEW | bits::CAPABILITIES_SECOND_BEST |
+                    bits::CAPABILITIES_NEIGHBOUR_COSTS);
+  memory_.write(reg::LIMIT_MAX_WIDTH, limits::kMaxWidth);
+  memory_.write(reg::LIMIT_MAX_RANGE, limits::kMaxRange);
+  uint16_t windows = 0;
+  for (int w = limits::kMinWindow; w <= limits::kMaxWindow; w += 2) windows |= 1u << (w / 2);
+  memory_.write(reg::LIMIT_WINDOWS, windows);
+  memory_.write(reg::LIMIT_PARALLEL, limits::kParallelDisparities);
+  hung_ = false;
+  deviceBarrier();
+}
+
+DeviceEmulator::FrameFault DeviceEmulator::faultOfRun(uint16_t frame_id) {
+  const int number = frame_id >> kFrameIdBandBits;
+  if (number != frame_number_) {  // the first band of a new frame
+    frame_number_ = number;
+    ++frames_;
+    auto every = [this](int n) { return n > 0 && frames_ % n == 0; };
+    frame_fault_ = every(faults_.exit_every)       ? FrameFault::kExit
+                   : every(faults_.hang_every)     ? FrameFault::kHang
+                   : every(faults_.checksum_every) ? FrameFault::kChecksum
+                   : every(faults_.bitflip_every)  ? FrameFault::kBitflip
+                                                   : FrameFault::kNone;
+  }
+  return frame_fault_;
+}
+
+DeviceEmulator::Outcome DeviceEmulator::onControl() {
+  deviceBarrier();
+  Outcome outcome;
+  const uint16_t control = memory_.read(reg::CONTROL);
+  uint16_t status = memory_.read(reg::STATUS);
+  if (control & bits::CONTROL_RESET) {
+    hung_ = false;
+    status = 0;
+    memory_.write(reg::RESETS, static_cast<uint16_t>(memory_.read(reg::RESETS) + 1));
+  }
+  if (control & bits::CONTROL_IRQ_ACK) status &= ~bits::STATUS_IRQ_PENDING;
+  memory_.write(reg::STATUS, status);
+  // The command bits are taken; IRQ_ENABLE stays as written.
+  memory_.write(reg::CONTROL, control & bits::CONTROL_IRQ_ENABLE);
+  if ((control & bits::CONTROL_START) && !(status & bits::STATUS_BUSY)) run(&outcome);
+  deviceBarrier();
+  return outcome;
+}
+
+void DeviceEmulator::run(Outcome* outcome) {
+  const uint16_t frame_id = memory_.read(reg::FRAME_ID);
+  const FrameFault fault = faultOfRun(frame_id);
+  memory_.write(reg::STATUS, bits::STATUS_BUSY);
+  if (fault == FrameFault::kExit) {
+    outcome->exit = true;
+    return;
+  }
+  if (fault == FrameFault::kHang) {
+    hung_ = true;  // BUSY until RESET
+    return;
+  }
+  const BandRegisters band = BandRegisters::read(memory_);
+  const uint16_t code = checkBand(band);
+  uint16_t status = 0;
+  if (code != error::NONE) {
+    status = bits::STATUS_ERROR | static_cast<uint16_t>(code << bits::STATUS_ERROR_CODE_SHIFT);
+    memory_.write(reg::RUNS_FAILED, static_cast<uint16_t>(memory_.read(reg::RUNS_FAILED) + 1));
+  } else {
+    uint32_t checksum = runSadCore(band, memory_.sram, &scratch_);
+    if (fault == FrameFault::kChecksum) checksum ^= 0x00010001u;
+    if (fault == FrameFault::kBitflip) {
+      // A bit of the middle result row's best cost, as a disturbed SRAM write would leave it.
+      const uint32_t row = band.output_rows / 2, x = band.width / 2;
+      memory_.sram[band.result_base + result::wordOffset(row, result::BEST_COST, band.result_words, band.width, x)] ^= 0x0004;
+    }
+    if (faults_.slow_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(faults_.slow_ms));
+    const RunTiming timing = runTiming(band);
+    memory_.write32(reg::RESULT_CHECKSUM_LO, checksum);
+    memory_.write32(reg::CYCLES_LO, static_cast<uint32_t>(timing.cycles));
+    memory_.write(reg::RESULT_FRAME_ID, frame_id);
+    memory_.write(reg::RUNS_DONE, static_cast<uint16_t>(memory_.read(reg::RUNS_DONE) + 1));
+    status = bits::STATUS_DONE;
+  }
+  if (memory_.read(reg::CONTROL) & bits::CONTROL_IRQ_ENABLE) {
+    status |= bits::STATUS_IRQ_PENDING;
+    outcome->interrupt = true;
+  }
+  deviceBarrier();
+  memory_.write(reg::STATUS, status);
+}
+
+}  // namespace fpga
+}  // namespace embedded_stereo

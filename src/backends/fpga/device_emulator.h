@@ -1,0 +1,70 @@
+// The FPGA device without the board: the behaviour of its registers (identity, CONTROL,
+// STATUS, the interrupt, counters) around the SAD core model, on whatever memory holds the
+// two regions (a shared-memory file served by fpga_emulator, or memory of the process for
+// the in-process `model` device), and the faults it can be told to have.
+#pragma once
+
+#include <string>
+
+#include "device_memory.h"
+#include "embedded_stereo/core/status.h"
+#include "sad_core_model.h"
+
+namespace embedded_stereo {
+namespace fpga {
+
+// Faults to inject, each on every N-th frame (0 = never). A frame is a run of START commands
+// with the same FRAME_ID frame number (FRAME_ID >> kFrameIdBandBits): the driver runs a
+// frame's bands with one frame number.
+struct FaultInjection {
+  int hang_every = 0;      // the core never finishes: BUSY until RESET, no interrupt
+  int checksum_every = 0;  // RESULT_CHECKSUM does not match the results
+  int bitflip_every = 0;   // one bit of a result word flips after the checksum was taken
+  int exit_every = 0;      // the serving process ends mid-frame, as a vanishing device would
+  int slow_ms = 0;         // every run takes this many milliseconds longer
+  bool wrong_identity = false;  // IDENTITY_MAGIC reads wrong from power-up
+
+  // Adds one fault given as "hang:N", "checksum:N", "bitflip:N", "exit:N", "slow:MS" or
+  // "identity".
+  Status add(const std::string& spec);
+  bool any() const;
+};
+
+// FRAME_ID = frame number << kFrameIdBandBits | band index.
+constexpr int kFrameIdBandBits = 6;
+
+class DeviceEmulator {
+ public:
+  DeviceEmulator(DeviceMemory memory, FaultInjection faults);
+
+  // Power-up state: identity, capabilities, limits, STATUS idle, counters zero.
+  void powerUp();
+
+  // What a CONTROL write led to.
+  struct Outcome {
+    bool interrupt = false;  // raise the interrupt (a run ended with IRQ_ENABLE set)
+    bool exit = false;       // the serving process must end now (fault exit)
+  };
+  // Takes the command bits in CONTROL (RESET, IRQ_ACK, START; IRQ_ENABLE stays) as the
+  // logic would, running a started band to its end before returning. Call after every
+  // CONTROL write.
+  Outcome onControl();
+
+  const FaultInjection& faults() const { return faults_; }
+
+ private:
+  enum class FrameFault { kNone, kHang, kChecksum, kBitflip, kExit };
+  FrameFault faultOfRun(uint16_t frame_id);
+  void run(Outcome* outcome);
+
+  DeviceMemory memory_;
+  FaultInjection faults_;
+  SadCoreScratch scratch_;
+  long frames_ = 0;           // frames seen (1-based once the first START arrives)
+  int frame_number_ = -1;     // frame number of the last START
+  FrameFault frame_fault_ = FrameFault::kNone;
+  bool hung_ = false;         // a run that will never finish
+};
+
+}  // namespace fpga
+}  // namespace embedded_stereo

@@ -1,0 +1,98 @@
+// The FPGA device's two memory regions as the host and the device both see them, and the
+// register values of one run (a band). Everything else of the device interface comes from
+// the generated embedded_stereo/hw/fpga_interface.h (hw/registers.yaml).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+#include "embedded_stereo/hw/fpga_interface.h"
+#include "fletcher32.h"
+
+namespace embedded_stereo {
+namespace fpga {
+
+// The register region (kRegisterWords 16-bit words) and the SRAM (kSramWords words; the 16
+// data bits the CPU reaches of each 18-bit word: the two parity bits stay inside the FPGA).
+// Registers are volatile: the other side (a board, another process) changes them behind the
+// compiler's back. The SRAM is touched by one side at a time, the hand-over being START and
+// the interrupt with deviceBarrier() on both sides, so bulk copies may use plain stores.
+struct DeviceMemory {
+  volatile uint16_t* registers = nullptr;
+  uint16_t* sram = nullptr;
+
+  uint16_t read(uint32_t offset) const { return registers[offset]; }
+  void write(uint32_t offset, uint16_t value) { registers[offset] = value; }
+  // A 32-bit value kept in a _LO / _HI register pair.
+  uint32_t read32(uint32_t lo) const {
+    return static_cast<uint32_t>(registers[lo]) | (static_cast<uint32_t>(registers[lo + 1]) << 16);
+  }
+  void write32(uint32_t lo, uint32_t value) {
+    registers[lo] = static_cast<uint16_t>(value & 0xFFFF);
+    registers[lo + 1] = static_cast<uint16_t>(value >> 16);
+  }
+};
+
+// Orders register and memory accesses around a hand-over (START, the interrupt) between two
+// processes or threads sharing the regions.
+inline void deviceBarrier() { std::atomic_thread_fence(std::memory_order_seq_cst); }
+
+// The registers of one run, as the core reads them at START.
+struct BandRegisters {
+  int width = 0;             // pixels per row
+  int height = 0;            // input rows of the band
+  int stride = 0;            // words between input rows
+  int window = 0;            // odd window side
+  int min_disparity = 0;     // signed
+  int range = 0;             // disparities searched
+  int prefilter = 0;         // 0 none, 1 x-Sobel
+  int prefilter_cap = 0;     // 1..63
+  int output_first_row = 0;  // band row of the first result row
+  int output_rows = 0;       // result rows
+  int result_words = result::kWordsPerPixel;  // per pixel: 6, or 4 without the neighbour costs
+  uint32_t left_base = 0, right_base = 0, result_base = 0;  // SRAM word addresses
+
+  static BandRegisters read(const DeviceMemory& m) {
+    BandRegisters b;
+    b.width = m.read(reg::WIDTH);
+    b.height = m.read(reg::HEIGHT);
+    b.stride = m.read(reg::STRIDE);
+    b.window = m.read(reg::WINDOW);
+    b.min_disparity = static_cast<int16_t>(m.read(reg::MIN_DISPARITY));
+    b.range = m.read(reg::RANGE);
+    b.prefilter = m.read(reg::PREFILTER);
+    b.prefilter_cap = m.read(reg::PREFILTER_CAP);
+    b.output_first_row = m.read(reg::OUTPUT_FIRST_ROW);
+    b.output_rows = m.read(reg::OUTPUT_ROWS);
+    b.result_words = m.read(reg::RESULT_WORDS);
+    b.left_base = m.read32(reg::LEFT_BASE_LO);
+    b.right_base = m.read32(reg::RIGHT_BASE_LO);
+    b.result_base = m.read32(reg::RESULT_BASE_LO);
+    return b;
+  }
+  void write(DeviceMemory* m) const {
+    m->write(reg::WIDTH, static_cast<uint16_t>(width));
+    m->write(reg::HEIGHT, static_cast<uint16_t>(height));
+    m->write(reg::STRIDE, static_cast<uint16_t>(stride));
+    m->write(reg::WINDOW, static_cast<uint16_t>(window));
+    m->write(reg::MIN_DISPARITY, static_cast<uint16_t>(static_cast<int16_t>(min_disparity)));
+    m->write(reg::RANGE, static_cast<uint16_t>(range));
+    m->write(reg::PREFILTER, static_cast<uint16_t>(prefilter));
+    m->write(reg::PREFILTER_CAP, static_cast<uint16_t>(prefilter_cap));
+    m->write(reg::OUTPUT_FIRST_ROW, static_cast<uint16_t>(output_first_row));
+    m->write(reg::OUTPUT_ROWS, static_cast<uint16_t>(output_rows));
+    m->write(reg::RESULT_WORDS, static_cast<uint16_t>(result_words));
+    m->write32(reg::LEFT_BASE_LO, left_base);
+    m->write32(reg::RIGHT_BASE_LO, right_base);
+    m->write32(reg::RESULT_BASE_LO, result_base);
+  }
+  // Words of each input band and of the results.
+  uint32_t inputWords() const { return static_cast<uint32_t>(stride) * height; }
+  uint32_t resultWords() const {
+    return static_cast<uint32_t>(output_rows) * width * result_words;
+  }
+};
+
+}  // namespace fpga
+}  // namespace embedded_stereo

@@ -1,0 +1,339 @@
+#include "fpga_driver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <thread>
+
+#include "embedded_stereo/core/disparity.h"
+#include "embedded_stereo/core/row_dispatch.h"
+#include "embedded_stereo/core/subpixel.h"
+#include "timing_model.h"
+
+namespace embedded_stereo {
+namespace fpga {
+namespace {
+
+// Waits until `done()` holds, polling every 0.2 ms (for probes and resets, not per frame).
+template <typename Predicate>
+bool waitFor(Predicate done, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return true;
+}
+
+// Packs an 8-bit image row into words of two pixels (the even column in the low byte): on a
+// little-endian host, the row's bytes as they are.
+void packRow(const uint8_t* pixels, int width, uint16_t* words) {
+  const int pairs = width / 2;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  std::memcpy(words, pixels, static_cast<size_t>(pairs) * 2);
+#else
+  for (int i = 0; i < pairs; ++i) words[i] = static_cast<uint16_t>(pixels[2 * i] | (pixels[2 * i + 1] << 8));
+#endif
+  if (width % 2) words[pairs] = pixels[width - 1];
+}
+
+// A disparity index field (1 + index, 0 none) -> disparity * scale, or invalid.
+inline int16_t disparityOf(int index, int dmin, int scale) {
+  return index ? static_cast<int16_t>((dmin + index - 1) * scale) : kInvalidDisparity16;
+}
+
+// A cost word -> cost (kNoCost -> kMaxCost).
+inline Cost costOf(uint16_t word) { return word == result::kNoCost ? kMaxCost : static_cast<Cost>(word); }
+
+// A result row's planes -> the evidence rows, in one loop that vectorises (selects, no
+// branches); `disparity_out` gets the best disparity in fixed point.
+EMBEDDED_STEREO_ROW_CLONES
+void wordsRow(const uint16_t* __restrict indices, const uint16_t* __restrict right,
+              const uint16_t* __restrict best_cost, const uint16_t* __restrict second_cost, int dmin, int n,
+              int16_t* __restrict best_out, int16_t* __restrict second_out, int16_t* __restrict right_out,
+              int16_t* __restrict disparity_out, Cost* __restrict best_cost_out,
+              Cost* __restrict second_cost_out) {
+  using namespace result;
+  for (int x = 0; x < n; ++x) {
+    const int best = (indices[x] & INDICES_BEST_INDEX) >> INDICES_BEST_INDEX_SHIFT;
+    best_out[x] = disparityOf(best, dmin, 1);
+    disparity_out[x] = disparityOf(best, dmin, kSubpixelScale);
+    second_out[x] = disparityOf((indices[x] & INDICES_SECOND_INDEX) >> INDICES_SECOND_INDEX_SHIFT, dmin, 1);
+    right_out[x] = disparityOf((right[x] & RIGHT_RIGHT_INDEX) >> RIGHT_RIGHT_INDEX_SHIFT, dmin, 1);
+    best_cost_out[x] = costOf(best_cost[x]);
+    second_cost_out[x] = costOf(second_cost[x]);
+  }
+}
+
+// refineSubpixelRow() for one method, in a loop that vectorises (selects, no branches).
+// Device costs are below 2^16, so the arithmetic fits 32 bits. The same quotient in double;
+// refineSubpixel()'s clamp of q to +-kSubpixelScale and rounding half away from zero
+// (q + copysign(0.5, q), truncated; q < 0 exactly when num < 0) become the rounded magnitude,
+// clamped, with num's sign: the same offsets, without the floating-point comparisons that keep
+// GCC from vectorising.
+template <Subpixel kMethod>
+EMBEDDED_STEREO_ROW_CLONES void refineRow(const int16_t* __restrict best, const Cost* __restrict best_cost,
+                                          const uint16_t* __restrict minus, const uint16_t* __restrict plus,
+                                          int16_t* __restrict out, int n) {
+  for (int x = 0; x < n; ++x) {
+    const int d = best[x], base = d * kSubpixelScale;
+    const bool known = (minus[x] != result::kNoCost) & (plus[x] != result::kNoCost) & (d != kInvalidDisparity16);
+    const int cm = minus[x], cp = plus[x], c = std::min(best_cost[x], 0xFFFF);  // kMaxCost: not known
+    const int den = kMethod == Subpixel::kEquiangular ? 2 * std::max(cm - c, cp - c) : 2 * (cm - 2 * c + cp);
+    const int num = (cm - cp) * kSubpixelScale;
+    const double q = static_cast<double>(num) / static_cast<double>(den > 0 ? den : 1);
+    const int magnitude = std::min(static_cast<int>(std::fabs(q) + 0.5), kSubpixelScale / 2);
+    const int offset = num < 0 ? -magnitude : magnitude;
+    const int refined = known && den > 0 ? base + offset : base;  // den <= 0: flat, no information
+    out[x] = d == kInvalidDisparity16 ? kInvalidDisparity16 : static_cast<int16_t>(refined);
+  }
+}
+
+// One result row (its planes, read back) -> the evidence row y.
+void convertRow(const uint16_t* words, int y, int W, const MatcherOptions& o, MatchingEvidence* e) {
+  auto plane = [&](int word) { return words + static_cast<size_t>(word) * W; };  // the row's planes
+  int16_t* best = e->best_disparity.ptr<int16_t>(y);
+  int16_t* disparity = e->disparity.ptr<int16_t>(y);
+  Cost* best_cost = e->best_cost.ptr<Cost>(y);
+  wordsRow(plane(result::INDICES), plane(result::RIGHT), plane(result::BEST_COST), plane(result::SECOND_COST),
+           o.min_disparity, W, best, e->second_disparity.ptr<int16_t>(y), e->right_disparity.ptr<int16_t>(y),
+           disparity, best_cost, e->second_cost.ptr<Cost>(y));
+  switch (o.subpixel) {
+    case Subpixel::kOff: break;
+    case Subpixel::kEquiangular:
+    case Subpixel::kParabola:
+      refineSubpixelRow(best, best_cost, plane(result::COST_MINUS), plane(result::COST_PLUS), o.subpixel,
+                        disparity, W);
+      break;
+  }
+}
+
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+}  // namespace
+
+void refineSubpixelRow(const int16_t* best, const Cost* best_cost, const uint16_t* minus, const uint16_t* plus,
+                       Subpixel method, int16_t* disparity, int n) {
+  if (method == Subpixel::kEquiangular) refineRow<Subpixel::kEquiangular>(best, best_cost, minus, plus, disparity, n);
+  if (method == Subpixel::kParabola) refineRow<Subpixel::kParabola>(best, best_cost, minus, plus, disparity, n);
+}
+
+const char* toString(DeviceFault fault) {
+  switch (fault) {
+    case DeviceFault::kNone: return "none";
+    case DeviceFault::kTimeout: return "timeout";
+    case DeviceFault::kDeviceError: return "device error";
+    case DeviceFault::kFrameId: return "frame id mismatch";
+    case DeviceFault::kChecksum: return "checksum mismatch";
+    case DeviceFault::kGone: return "device gone";
+  }
+  return "?";
+}
+
+double FrameReport::modelledSeconds() const {
+  return cycles / timing::kLogicClockHz + bus_words * timing::kCpuBusWordSeconds;
+}
+
+int resultWordsFor(const MatcherOptions& options) {
+  return options.subpixel == Subpixel::kOff ? result::kWordsWithoutNeighbourCosts : result::kWordsPerPixel;
+}
+
+std::vector<Band> planBands(int width, int height, const MatcherOptions& o) {
+  return planBands(width, height, o.window_size, o.prefilter == Prefilter::kSobelX, resultWordsFor(o));
+}
+
+std::vector<Band> planBands(int width, int height, int window, bool prefilter, int result_words) {
+  const int r = window / 2, context = r + (prefilter ? 1 : 0);
+  const int first = r, rows = height - 2 * r;  // output rows r .. height-1-r
+  if (rows < 1 || width < 1) return {};
+  const int64_t stride = (width + 1) / 2;
+  const int64_t per_output_row = 2 * stride + static_cast<int64_t>(width) * result_words;
+  const int64_t most = (static_cast<int64_t>(kSramWords) - 2 * stride * 2 * context) / per_output_row;
+  if (most < 1) return {};
+  const int count = static_cast<int>((rows + most - 1) / most);
+  const int size = (rows + count - 1) / count;
+  std::vector<Band> bands;
+  for (int o = first; o < first + rows; o += size) {
+    Band b;
+    b.output_first = o;
+    b.output_rows = std::min(size, first + rows - o);
+    b.input_first = std::max(o - context, 0);
+    b.input_rows = std::min(o + b.output_rows + context, height) - b.input_first;
+    bands.push_back(b);
+  }
+  return bands;
+}
+
+Status FpgaDriver::open(const std::string& device, double timeout_s) {
+  link_.reset();
+  std::unique_ptr<DeviceLink> link;
+  Status s = openDeviceLink(device, &link);
+  if (!s.ok()) return s;
+  DeviceMemory m = link->memory();
+  deviceBarrier();
+  const uint16_t magic = m.read(reg::IDENTITY_MAGIC), version = m.read(reg::IDENTITY_VERSION);
+  char text[160];
+  if (magic != kMagic) {
+    std::snprintf(text, sizeof(text), "%s is not the stereo core: IDENTITY_MAGIC 0x%04x, not 0x%04x",
+                  device.c_str(), magic, kMagic);
+    return Status::Error(text);
+  }
+  if (version != kVersion) {
+    std::snprintf(text, sizeof(text), "%s has interface version %u; this driver speaks %u",
+                  device.c_str(), version, kVersion);
+    return Status::Error(text);
+  }
+  if (m.read(reg::LIMIT_MAX_WIDTH) != limits::kMaxWidth || m.read(reg::LIMIT_MAX_RANGE) != limits::kMaxRange ||
+      m.read(reg::LIMIT_PARALLEL) != limits::kParallelDisparities) {
+    return Status::Error(device + " reports limits other than hw/registers.yaml's");
+  }
+  link_ = std::move(link);
+  if (!reset(timeout_s)) {
+    link_.reset();
+    return Status::Error(device + " does not acknowledge RESET within " + std::to_string(timeout_s) + " s");
+  }
+  return Status::Ok();
+}
+
+bool FpgaDriver::reset(double timeout_s) {
+  if (!link_) return false;
+  DeviceMemory m = link_->memory();
+  const uint16_t before = m.read(reg::RESETS);
+  m.write(reg::CONTROL, bits::CONTROL_RESET);
+  if (!link_->notifyControlWrite()) return false;
+  const bool taken = waitFor([&] {
+    return m.read(reg::RESETS) != before && !(m.read(reg::CONTROL) & bits::CONTROL_RESET);
+  }, timeout_s);
+  link_->drainInterrupts();
+  return taken;
+}
+
+DeviceFault FpgaDriver::match(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
+                              double timeout_s, MatchingEvidence* evidence, std::string* reason,
+                              FrameReport* report) {
+  *report = FrameReport();
+  if (!link_) {
+    *reason = "no device open";
+    return DeviceFault::kGone;
+  }
+  const std::vector<Band> bands = planBands(left.cols, left.rows, options);
+  const int H = left.rows, r = options.window_size / 2;
+  evidence->create(H, left.cols);
+  // Rows no window fits: invalid, as the CPU leaves them.
+  for (const cv::Rect rows : {cv::Rect(0, 0, left.cols, r), cv::Rect(0, H - r, left.cols, r)}) {
+    evidence->disparity(rows).setTo(kInvalidDisparity16);
+    evidence->best_disparity(rows).setTo(kInvalidDisparity16);
+    evidence->best_cost(rows).setTo(kMaxCost);
+    evidence->second_disparity(rows).setTo(kInvalidDisparity16);
+    evidence->second_cost(rows).setTo(kMaxCost);
+    evidence->right_disparity(rows).setTo(kInvalidDisparity16);
+  }
+  frame_number_ = static_cast<uint16_t>((frame_number_ + 1) & ((1 << (16 - 6)) - 1));
+  for (size_t i = 0; i < bands.size(); ++i) {
+    const DeviceFault fault = runBand(bands[i], static_cast<int>(i), left, right, options, timeout_s,
+                                      evidence, reason, report);
+    if (fault != DeviceFault::kNone) return fault;
+  }
+  report->bands = static_cast<int>(bands.size());
+  return DeviceFault::kNone;
+}
+
+DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left, const cv::Mat& right,
+                                const MatcherOptions& o, double timeout_s, MatchingEvidence* e,
+                                std::string* reason, FrameReport* report) {
+  const double started = threadCpuMs();
+  DeviceMemory m = link_->memory();
+  const int W = left.cols;
+  BandRegisters b;
+  b.width = W;
+  b.height = band.input_rows;
+  b.stride = (W + 1) / 2;
+  b.window = o.window_size;
+  b.min_disparity = o.min_disparity;
+  b.range = o.disparity_range;
+  b.prefilter = o.prefilter == Prefilter::kSobelX ? 1 : 0;
+  b.prefilter_cap = o.prefilter_cap;
+  b.output_first_row = band.output_first - band.input_first;
+  b.output_rows = band.output_rows;
+  b.result_words = resultWordsFor(o);
+  b.left_base = 0;
+  b.right_base = b.inputWords();
+  b.result_base = 2 * b.inputWords();
+  // Upload (the device is idle: the SRAM is ours).
+  for (int i = 0; i < band.input_rows; ++i) {
+    packRow(left.ptr<uint8_t>(band.input_first + i), W, m.sram + b.left_base + i * b.stride);
+    packRow(right.ptr<uint8_t>(band.input_first + i), W, m.sram + b.right_base + i * b.stride);
+  }
+  if (stale_interrupts_) link_->drainInterrupts();  // left by a run that outlived its timeout
+  stale_interrupts_ = true;  // until this run ends as it should
+  b.write(&m);
+  const uint16_t frame_id = static_cast<uint16_t>((frame_number_ << 6) | index);
+  m.write(reg::FRAME_ID, frame_id);
+  deviceBarrier();
+  // The last run's interrupt is acknowledged with this START (one CONTROL write a run).
+  m.write(reg::CONTROL, bits::CONTROL_START | bits::CONTROL_IRQ_ENABLE | bits::CONTROL_IRQ_ACK);
+  if (!link_->notifyControlWrite()) {
+    *reason = "nobody serves " + link_->name();
+    return DeviceFault::kGone;
+  }
+  switch (link_->waitInterrupt(timeout_s)) {
+    case WaitResult::kInterrupt: break;
+    case WaitResult::kTimeout:
+      *reason = "band " + std::to_string(index) + " did not finish within " + std::to_string(timeout_s) + " s";
+      return DeviceFault::kTimeout;
+    case WaitResult::kGone:
+      *reason = link_->name() + " vanished during band " + std::to_string(index);
+      return DeviceFault::kGone;
+  }
+  deviceBarrier();
+  const uint16_t status = m.read(reg::STATUS);
+  stale_interrupts_ = false;
+  if (status & bits::STATUS_ERROR) {
+    *reason = "the core refused band " + std::to_string(index) + ": error code " +
+              std::to_string((status & bits::STATUS_ERROR_CODE) >> bits::STATUS_ERROR_CODE_SHIFT);
+    return DeviceFault::kDeviceError;
+  }
+  if (!(status & bits::STATUS_DONE)) {
+    *reason = "interrupt without DONE in band " + std::to_string(index);
+    return DeviceFault::kDeviceError;
+  }
+  if (m.read(reg::RESULT_FRAME_ID) != frame_id) {
+    *reason = "results of FRAME_ID " + std::to_string(m.read(reg::RESULT_FRAME_ID)) + ", not " +
+              std::to_string(frame_id);
+    return DeviceFault::kFrameId;
+  }
+  report->cycles += m.read32(reg::CYCLES_LO);
+  report->bus_words += 2 * static_cast<uint64_t>(b.inputWords()) + b.resultWords() + kRegisterAccessesPerRun;
+  const double reading = threadCpuMs();
+  report->drive_cpu_ms += reading - started;
+  // Read back (the device is idle again: the SRAM is ours) a row at a time, each word once and
+  // in address order, through the checksum into a row buffer, and convert the row while it is
+  // in the cache. On a mismatch the evidence rows are wrong: the frame is not used.
+  const size_t row_words = static_cast<size_t>(W) * b.result_words;
+  row_.resize(row_words);
+  Fletcher32 sum;
+  std::chrono::steady_clock::duration converting{};  // the conversions' share, by the clock
+  for (int j = 0; j < band.output_rows; ++j) {
+    sum.addCopying(m.sram + b.result_base + result::wordOffset(j, 0, b.result_words, W, 0), row_words,
+                   row_.data());
+    const auto converted = std::chrono::steady_clock::now();
+    convertRow(row_.data(), band.output_first + j, W, o, e);
+    converting += std::chrono::steady_clock::now() - converted;
+  }
+  report->convert_ms += std::chrono::duration<double, std::milli>(converting).count();
+  report->read_back_cpu_ms += threadCpuMs() - reading;
+  if (sum.value() != m.read32(reg::RESULT_CHECKSUM_LO)) {
+    *reason = "band " + std::to_string(index) + " read back with a checksum that is not the device's";
+    return DeviceFault::kChecksum;
+  }
+  return DeviceFault::kNone;
+}
+
+}  // namespace fpga
+}  // namespace embedded_stereo

@@ -1,0 +1,100 @@
+// The host driver of the FPGA device: the same code for a board (uio:), the emulator
+// process (shm:) and the in-process model: open and probe it, cut a frame into row bands that
+// fit its SRAM, upload them, run them, check and read back the results into the
+// MatchingEvidence the CPU backend produces.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "device_link.h"
+#include "embedded_stereo/core/matcher_options.h"
+#include "embedded_stereo/core/matching_evidence.h"
+
+namespace embedded_stereo {
+namespace fpga {
+
+// One band of a frame, in image rows: rows [input_first, input_first + input_rows) go to the
+// device, results come back for [output_first, output_first + output_rows).
+struct Band {
+  int input_first = 0, input_rows = 0;
+  int output_first = 0, output_rows = 0;
+};
+
+// Bands, of equal size but the last, covering the rows whose window lies inside a
+// width x height image, each small enough that both inputs and its results fit the SRAM;
+// the inputs overlap by the window (and the prefilter's row above and below), the results
+// `result_words` words a pixel. Empty if the image has no such row.
+std::vector<Band> planBands(int width, int height, int window, bool prefilter, int result_words);
+// RESULT_WORDS for `options`: the neighbour costs only for subpixel refinement.
+int resultWordsFor(const MatcherOptions& options);
+// The bands of a frame matched with `options`.
+std::vector<Band> planBands(int width, int height, const MatcherOptions& options);
+// Most bands a frame may have (the band index's bits in FRAME_ID).
+constexpr int kMaxBands = 1 << 6;
+
+// The subpixel disparities of a result row: refineSubpixel() (core/subpixel.h) of each pixel
+// with `method` (not kOff), from the best disparity and cost (evidence) and the result words
+// of the costs at best - 1 and best + 1 (kNoCost: none); invalid where `best` is.
+void refineSubpixelRow(const int16_t* best, const Cost* best_cost, const uint16_t* minus, const uint16_t* plus,
+                       Subpixel method, int16_t* disparity, int n);
+
+// What went wrong with the device during a frame.
+enum class DeviceFault {
+  kNone,
+  kTimeout,      // no interrupt within the timeout (a hung core)
+  kDeviceError,  // the core refused or failed the run (STATUS.ERROR)
+  kFrameId,      // the results are of another run
+  kChecksum,     // the results read back do not match the device's checksum
+  kGone,         // nobody serves the device any more
+};
+const char* toString(DeviceFault fault);
+
+// Device time of a frame, from the device's CYCLES and the bus transfers of the host.
+struct FrameReport {
+  int bands = 0;
+  uint64_t cycles = 0;     // logic cycles, all bands
+  uint64_t bus_words = 0;  // 16-bit CPU bus accesses
+  // CPU time of the calling thread: driving the device (packing and uploading the bands,
+  // registers, waiting for the interrupt), and reading the results back (through the
+  // checksum, converted into the evidence planes, subpixel refinement included); of the
+  // latter, the time converting (by the monotonic clock around each row's conversion).
+  double drive_cpu_ms = 0, read_back_cpu_ms = 0, convert_ms = 0;
+  double modelledSeconds() const;
+};
+
+class FpgaDriver {
+ public:
+  // Opens the device named by `device` (device_link.h) and probes it: identity, version and
+  // limits as this driver was built for, and a RESET it acknowledges within `timeout_s`.
+  Status open(const std::string& device, double timeout_s);
+  void close() { link_.reset(); }
+  bool isOpen() const { return link_ != nullptr; }
+  std::string deviceName() const { return link_ ? link_->name() : ""; }
+
+  // Aborts any run; false if the device does not acknowledge within `timeout_s`.
+  bool reset(double timeout_s);
+
+  // Matches 8-bit grey images (not prefiltered: the device applies options.prefilter) of the
+  // same size, width within limits::kMaxWidth, into every plane of `evidence` but texture
+  // and the small-window disparity. Each band must end within `timeout_s`. On a fault,
+  // returns it (and `reason`); `evidence` is then incomplete.
+  DeviceFault match(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
+                    double timeout_s, MatchingEvidence* evidence, std::string* reason, FrameReport* report);
+
+ private:
+  DeviceFault runBand(const Band& band, int index, const cv::Mat& left, const cv::Mat& right,
+                      const MatcherOptions& options, double timeout_s, MatchingEvidence* evidence,
+                      std::string* reason, FrameReport* report);
+
+  std::unique_ptr<DeviceLink> link_;
+  uint16_t frame_number_ = 0;
+  bool stale_interrupts_ = true;  // an interrupt may be pending from an earlier run
+  std::vector<uint16_t> row_;  // a result row's words, read back
+};
+
+}  // namespace fpga
+}  // namespace embedded_stereo

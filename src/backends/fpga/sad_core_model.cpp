@@ -1,0 +1,223 @@
+#include "sad_core_model.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace embedded_stereo {
+namespace fpga {
+namespace {
+
+constexpr int kNone = result::kNoCost;  // a cost register that holds no candidate
+
+int clampRow(int i, int rows) { return std::min(std::max(i, 0), rows - 1); }
+
+// Fixed-size rings of rows, as the line buffers in block RAM.
+struct RowRing {
+  int* base;
+  int rows, width;
+  int* row(int i) const { return base + static_cast<size_t>(i % rows) * width; }
+};
+
+// The selector: the costs of one pixel arrive in order of disparity index k; it keeps the
+// best (ties: smallest k), the costs at best-1 and best+1, and the second best outside
+// best +-1 (ties: smallest k). Why this state is enough: when a new best arrives at k >= b+2,
+// the old best b is the smallest cost seen so far (and the first index with it), so it is
+// the new second best; when it arrives at k = b+1, the old best is excluded and b-1, no
+// longer next to the best, competes with the old second best.
+struct Selector {
+  int best = -1, best_cost = kNone, cost_minus = kNone, cost_plus = kNone;
+  int second = -1, second_cost = kNone;
+  int last = kNone;  // cost at k-1
+
+  void feed(int k, int cost) {
+    if (cost != kNone && (best < 0 || cost < best_cost)) {
+      if (best >= 0) {
+        if (best == k - 1) {
+          if (cost_minus != kNone && (second < 0 || cost_minus < second_cost ||
+                                      (cost_minus == second_cost && best - 1 < second))) {
+            second = best - 1;
+            second_cost = cost_minus;
+          }
+        } else {
+          second = best;
+          second_cost = best_cost;
+        }
+      }
+      cost_minus = last;
+      best = k;
+      best_cost = cost;
+      cost_plus = kNone;
+    } else if (best >= 0 && k == best + 1) {
+      cost_plus = cost;
+    } else if (best >= 0 && cost != kNone && (second < 0 || cost < second_cost)) {
+      second = k;
+      second_cost = cost;
+    }
+    last = cost;
+  }
+};
+
+// Unpacks band row `i` of the image at `base` (two pixels a word, even column low byte).
+void readRow(const uint16_t* sram, uint32_t base, int stride, int i, int width, int* out) {
+  const uint16_t* words = sram + base + static_cast<uint32_t>(i) * stride;
+  for (int x = 0; x < width; x += 2) {
+    const uint16_t w = words[x / 2];
+    out[x] = w & 0xFF;
+    if (x + 1 < width) out[x + 1] = w >> 8;
+  }
+}
+
+}  // namespace
+
+uint16_t checkBand(const BandRegisters& b) {
+  if (b.window < limits::kMinWindow || b.window > limits::kMaxWindow || b.window % 2 == 0) {
+    return error::BAD_WINDOW;
+  }
+  const int r = b.window / 2;
+  if (b.width < b.window || b.width > limits::kMaxWidth || b.height < b.window ||
+      b.stride < (b.width + 1) / 2 || b.output_rows < 1 || b.output_first_row < r ||
+      b.output_first_row + b.output_rows > b.height - r) {
+    return error::BAD_GEOMETRY;
+  }
+  if (b.range < 1 || b.range > limits::kMaxRange || b.min_disparity < limits::kMinMinDisparity ||
+      b.min_disparity + b.range - 1 > limits::kMaxMaxDisparity) {
+    return error::BAD_RANGE;
+  }
+  if (b.prefilter > 1 || (b.prefilter == 1 && (b.prefilter_cap < 1 || b.prefilter_cap > 63))) {
+    return error::BAD_PREFILTER;
+  }
+  if (b.result_words != result::kWordsPerPixel && b.result_words != result::kWordsWithoutNeighbourCosts) {
+    return error::BAD_RESULT_WORDS;
+  }
+  // Inside the SRAM, and the results overlapping neither input band.
+  const uint64_t in = b.inputWords(), out = b.resultWords();
+  auto inside = [](uint64_t base, uint64_t words) { return base + words <= kSramWords; };
+  auto apart = [](uint64_t a, uint64_t na, uint64_t c, uint64_t nc) { return a + na <= c || c + nc <= a; };
+  if (!inside(b.left_base, in) || !inside(b.right_base, in) || !inside(b.result_base, out) ||
+      !apart(b.result_base, out, b.left_base, in) || !apart(b.result_base, out, b.right_base, in)) {
+    return error::BAD_MEMORY;
+  }
+  return error::NONE;
+}
+
+uint32_t runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch* s) {
+  const int W = b.width, H = b.height, r = b.window / 2, window = b.window, D = b.range;
+  const int dmin = b.min_disparity, cap = b.prefilter_cap;
+  s->raw_rows.assign(static_cast<size_t>(2) * 3 * W, 0);
+  s->filtered_rows.assign(static_cast<size_t>(2) * window * W, 0);
+  s->column_sums.assign(static_cast<size_t>(D) * window, 0);
+  s->window_sums.assign(D, 0);
+  s->row_words.assign(static_cast<size_t>(W) * result::kWordsPerPixel, 0);
+  s->right_cost.assign(W, kNone);
+  s->right_index.assign(W, -1);
+  const RowRing raw[2] = {{s->raw_rows.data(), 3, W}, {s->raw_rows.data() + 3 * W, 3, W}};
+  const RowRing line[2] = {{s->filtered_rows.data(), window, W},
+                           {s->filtered_rows.data() + static_cast<size_t>(window) * W, window, W}};
+  const uint32_t bases[2] = {b.left_base, b.right_base};
+
+  // Row reader and prefilter: band rows arrive in order; filtered row i needs raw rows
+  // i-1, i, i+1 (repeated at the band's edges).
+  int next_raw = clampRow(b.output_first_row - r - 1, H);
+  int next_filtered = b.output_first_row - r;
+  auto filterUpTo = [&](int last) {
+    for (; next_filtered <= last; ++next_filtered) {
+      const int i = next_filtered;
+      for (; next_raw <= clampRow(i + 1, H); ++next_raw) {
+        for (int v = 0; v < 2; ++v) readRow(sram, bases[v], b.stride, next_raw, W, raw[v].row(next_raw));
+      }
+      for (int v = 0; v < 2; ++v) {
+        const int* above = raw[v].row(clampRow(i - 1, H));
+        const int* row = raw[v].row(i);
+        const int* below = raw[v].row(clampRow(i + 1, H));
+        int* out = line[v].row(i);
+        for (int x = 0; x < W; ++x) {
+          if (b.prefilter == 0) {
+            out[x] = row[x];
+            continue;
+          }
+          const int xl = std::max(x - 1, 0), xh = std::min(x + 1, W - 1);
+          const int g = (above[xh] - above[xl]) + 2 * (row[xh] - row[xl]) + (below[xh] - below[xl]);
+          out[x] = std::min(std::max(g, -cap), cap) + cap;
+        }
+      }
+    }
+  };
+
+  for (int j = 0; j < b.output_rows; ++j) {
+    const int y = b.output_first_row + j;
+    filterUpTo(y + r);
+    // Rows of the window in the line buffers, oldest first.
+    const int* L[32];
+    const int* R[32];
+    for (int t = 0; t < window; ++t) {
+      L[t] = line[0].row(y - r + t);
+      R[t] = line[1].row(y - r + t);
+    }
+    std::fill(s->column_sums.begin(), s->column_sums.end(), 0);
+    std::fill(s->window_sums.begin(), s->window_sums.end(), 0);
+    std::fill(s->right_cost.begin(), s->right_cost.end(), kNone);
+    std::fill(s->right_index.begin(), s->right_index.end(), -1);
+    std::fill(s->row_words.begin(), s->row_words.end(), 0);
+    for (int x = 0; x < W; ++x) {
+      uint16_t* words = &s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel];
+      words[result::BEST_COST] = words[result::SECOND_COST] = words[result::COST_MINUS] =
+          words[result::COST_PLUS] = result::kNoCost;
+    }
+    // Column c enters the window; the window centred at x = c - r is complete once c >= 2r.
+    for (int c = 0; c < W; ++c) {
+      const int slot = c % window;
+      for (int k = 0; k < D; ++k) {
+        const int cr = c - (dmin + k);
+        int column = 0;
+        if (cr >= 0 && cr < W) {
+          for (int t = 0; t < window; ++t) column += std::abs(L[t][c] - R[t][cr]);
+        }
+        int& history = s->column_sums[static_cast<size_t>(k) * window + slot];
+        s->window_sums[k] += column - history;  // the column leaving is c - window
+        history = column;
+      }
+      if (c < 2 * r) continue;
+      const int x = c - r;
+      if (x > W - 1 - r) continue;
+      Selector selector;
+      for (int k = 0; k < D; ++k) {
+        const int xr = x - (dmin + k);
+        const bool candidate = xr >= r && xr <= W - 1 - r;
+        const int cost = candidate ? s->window_sums[k] : kNone;
+        selector.feed(k, cost);
+        if (candidate && cost < s->right_cost[xr]) {  // d in order: ties keep the smallest
+          s->right_cost[xr] = cost;
+          s->right_index[xr] = k;
+        }
+      }
+      uint16_t* words = &s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel];
+      if (selector.best >= 0) {
+        words[result::INDICES] = static_cast<uint16_t>(
+            ((selector.best + 1) << result::INDICES_BEST_INDEX_SHIFT) |
+            (selector.second >= 0 ? (selector.second + 1) << result::INDICES_SECOND_INDEX_SHIFT : 0));
+        words[result::BEST_COST] = static_cast<uint16_t>(selector.best_cost);
+        words[result::SECOND_COST] = static_cast<uint16_t>(selector.second_cost);
+        words[result::COST_MINUS] = static_cast<uint16_t>(selector.cost_minus);
+        words[result::COST_PLUS] = static_cast<uint16_t>(selector.cost_plus);
+      }
+    }
+    for (int x = 0; x < W; ++x) {
+      if (s->right_index[x] >= 0) {
+        s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel + result::RIGHT] =
+            static_cast<uint16_t>((s->right_index[x] + 1) << result::RIGHT_RIGHT_INDEX_SHIFT);
+      }
+    }
+    // The writer: the row's words to the row's planes in SRAM.
+    for (int k = 0; k < b.result_words; ++k) {
+      uint16_t* out = sram + b.result_base + result::wordOffset(j, k, b.result_words, W, 0);
+      for (int x = 0; x < W; ++x) out[x] = s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel + k];
+    }
+  }
+  // The checksum unit reads the results back in address order.
+  Fletcher32 checksum;
+  checksum.add(sram + b.result_base, b.resultWords());
+  return checksum.value();
+}
+
+}  // namespace fpga
+}  // namespace embedded_stereo

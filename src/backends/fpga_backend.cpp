@@ -1,0 +1,214 @@
+#include "embedded_stereo/backends/fpga_backend.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+
+#include "embedded_stereo/backends/cpu_backend.h"
+#include "embedded_stereo/core/sad_matcher.h"
+#include "fpga/device_link.h"
+#include "fpga/fpga_driver.h"
+
+namespace embedded_stereo {
+
+using Clock = std::chrono::steady_clock;
+
+struct FpgaBackend::State {
+  // Settings.
+  std::string device = "model";
+  std::string fallback_name = "embedded_stereo/cpu";
+  double device_timeout = 1.0;
+
+  fpga::FpgaDriver driver;
+  std::unique_ptr<CpuBackend> fallback;  // null with fallback "none"
+
+  // Device state (guarded by mutex: status() may be called from another thread).
+  mutable std::mutex mutex;
+  bool on_device = false;  // false: gone, probed again at next_probe
+  Clock::time_point next_probe;
+  double backoff_s = 0.5;
+  long frames_device = 0, frames_fallback = 0, frames_dropped = 0, probes = 0;
+  long faults[6] = {0, 0, 0, 0, 0, 0};  // by fpga::DeviceFault
+  std::string last_fault;
+  fpga::FrameReport last_report;
+
+  // After the device failed or could not be opened: probe it again after the back-off.
+  void lost(const std::string& why) {
+    on_device = false;
+    last_fault = why;
+    next_probe = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(backoff_s));
+    backoff_s = std::min(backoff_s * 2.0, 30.0);
+  }
+  void probe() {
+    ++probes;
+    const Status s = driver.open(device, device_timeout);
+    if (s.ok()) {
+      on_device = true;
+      backoff_s = 0.5;
+    } else {
+      lost(s.message());
+    }
+  }
+};
+
+FpgaBackend::FpgaBackend() : state_(new State) { state_->fallback.reset(new CpuBackend); }
+FpgaBackend::~FpgaBackend() = default;
+
+BackendCapabilities FpgaBackend::capabilities() const {
+  BackendCapabilities c;
+  c.name = "fpga";
+  c.min_window_size = fpga::limits::kMinWindow;
+  c.max_window_size = fpga::limits::kMaxWindow;
+  c.min_min_disparity = fpga::limits::kMinMinDisparity;
+  c.max_disparity = fpga::limits::kMaxMaxDisparity;
+  c.max_disparity_range = fpga::limits::kMaxRange;
+  c.max_width = fpga::limits::kMaxWidth;
+  c.mono16 = false;
+  c.small_window = false;
+  c.texture = true;  // on the host, from the unfiltered image
+  c.prefilters.clear();
+  if (fpga::limits::kPrefilterNone) c.prefilters.push_back(Prefilter::kNone);
+  if (fpga::limits::kPrefilterXSobel) c.prefilters.push_back(Prefilter::kSobelX);
+  return c;
+}
+
+Status FpgaBackend::onInitialize(const BackendSettings& settings) {
+  State& s = *state_;
+  for (const auto& kv : settings) {
+    if (kv.first == "device") {
+      const Status name = fpga::checkDeviceName(kv.second);
+      if (!name.ok()) return name;
+      s.device = kv.second;
+    } else if (kv.first == "fallback") {
+      if (kv.second != "embedded_stereo/cpu" && kv.second != "none") {
+        return Status::Error("fallback '" + kv.second + "': use embedded_stereo/cpu or none");
+      }
+      s.fallback_name = kv.second;
+    } else if (kv.first == "device_timeout") {
+      char* end = nullptr;
+      const double t = std::strtod(kv.second.c_str(), &end);
+      if (end == kv.second.c_str() || *end != '\0' || !(t > 0.0) || t > 60.0) {
+        return Status::Error("device_timeout '" + kv.second + "': seconds, > 0 and <= 60");
+      }
+      s.device_timeout = t;
+    } else {
+      return Status::Error("backend 'fpga' has no setting '" + kv.first +
+                           "' (device, fallback, device_timeout)");
+    }
+  }
+  if (s.fallback_name == "none") s.fallback.reset();
+  std::lock_guard<std::mutex> lock(s.mutex);
+  s.probe();
+  return Status::Ok();  // a device that is not there yet is used once it answers
+}
+
+Status FpgaBackend::onConfigure(const MatcherOptions& options, const EvidenceRequest& request) {
+  if (state_->fallback) return state_->fallback->configure(options, request);
+  return Status::Ok();
+}
+
+Status FpgaBackend::compute(const cv::Mat& left, const cv::Mat& right, MatchingEvidence* evidence) {
+  State& s = *state_;
+  const MatcherOptions& o = options();
+  Status status = checkMatchingInput(left, right, o.window_size);
+  if (!status.ok()) return status;
+  std::unique_lock<std::mutex> lock(s.mutex);
+  std::string why;
+  if (left.depth() != CV_8U) {
+    why = "the device matches 8-bit images only";
+  } else if (left.cols > fpga::limits::kMaxWidth) {
+    why = "the device's rows hold " + std::to_string(fpga::limits::kMaxWidth) + " pixels, the image " +
+          std::to_string(left.cols);
+  } else if (fpga::planBands(left.cols, left.rows, o).size() >
+             static_cast<size_t>(fpga::kMaxBands)) {
+    why = "the image needs more than " + std::to_string(fpga::kMaxBands) + " bands";
+  } else {
+    if (!s.on_device && Clock::now() >= s.next_probe) s.probe();
+    if (s.on_device) {
+      std::string reason;
+      fpga::FrameReport report;
+      const fpga::DeviceFault fault = s.driver.match(left, right, o, s.device_timeout, evidence, &reason, &report);
+      if (fault == fpga::DeviceFault::kNone) {
+        ++s.frames_device;
+        s.last_report = report;
+        lock.unlock();
+        evidence->min_disparity = o.min_disparity;
+        evidence->disparity_range = o.disparity_range;
+        evidence->window_size = o.window_size;
+        evidence->subpixel = o.subpixel != Subpixel::kOff;
+        evidence->backend = "fpga";
+        evidence->small_window_disparity.release();
+        if (request().texture) {
+          computeWindowVariance(left, o.window_size, &evidence->texture);
+        } else {
+          evidence->texture.release();
+        }
+        return Status::Ok();
+      }
+      ++s.faults[static_cast<int>(fault)];
+      why = std::string(fpga::toString(fault)) + ": " + reason;
+      if (fault == fpga::DeviceFault::kGone || !s.driver.reset(s.device_timeout)) {
+        s.driver.close();
+        s.lost(why);
+      } else {
+        s.last_fault = why;
+      }
+    } else {
+      why = "device unavailable: " + s.last_fault;
+    }
+  }
+  if (!s.fallback) {
+    ++s.frames_dropped;
+    return Status::Error("fpga: " + why + "; frame dropped (fallback none)");
+  }
+  ++s.frames_fallback;
+  lock.unlock();
+  status = s.fallback->compute(left, right, evidence);
+  if (status.ok()) evidence->backend = "cpu (fallback: " + why + ")";
+  return status;
+}
+
+BackendStatus FpgaBackend::status() const {
+  const State& s = *state_;
+  std::lock_guard<std::mutex> lock(s.mutex);
+  BackendStatus b;
+  if (s.on_device) {
+    b.summary = "on the device " + s.driver.deviceName();
+  } else if (s.fallback) {
+    b.level = BackendStatus::kWarn;
+    b.summary = "on the fallback (cpu): " + s.last_fault;
+  } else {
+    b.level = BackendStatus::kError;
+    b.summary = "no backend: the device failed and fallback is none: " + s.last_fault;
+  }
+  auto add = [&b](const std::string& key, const std::string& value) { b.values.emplace_back(key, value); };
+  add("device", s.device);
+  add("fallback", s.fallback_name);
+  add("frames on the device", std::to_string(s.frames_device));
+  add("frames on the fallback", std::to_string(s.frames_fallback));
+  add("frames dropped", std::to_string(s.frames_dropped));
+  static const char* const names[] = {"", "faults: timeout", "faults: device error", "faults: frame id",
+                                      "faults: checksum", "faults: device gone"};
+  for (int i = 1; i < 6; ++i) add(names[i], std::to_string(s.faults[i]));
+  add("probes", std::to_string(s.probes));
+  add("last fault", s.last_fault);
+  const double seconds = s.last_report.modelledSeconds();
+  char text[64];
+  std::snprintf(text, sizeof(text), "%.2f", seconds > 0 ? 1.0 / seconds : 0.0);
+  add("modelled hardware frame rate (Hz)", text);
+  std::snprintf(text, sizeof(text), "%.2f", s.last_report.cycles / fpga::timing::kLogicClockHz * 1e3);
+  add("modelled device time (ms)", text);
+  std::snprintf(text, sizeof(text), "%.2f", s.last_report.bus_words * fpga::timing::kCpuBusWordSeconds * 1e3);
+  add("modelled CPU bus time (ms)", text);
+  std::snprintf(text, sizeof(text), "%.3f", s.last_report.drive_cpu_ms);
+  add("host CPU driving the device (ms)", text);
+  std::snprintf(text, sizeof(text), "%.3f", s.last_report.read_back_cpu_ms);
+  add("host CPU reading the results back (ms)", text);
+  std::snprintf(text, sizeof(text), "%.3f", s.last_report.convert_ms);
+  add("of it converting them to evidence (ms)", text);
+  return b;
+}
+
+}  // namespace embedded_stereo
