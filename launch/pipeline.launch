@@ -27,8 +27,18 @@
   <arg name="approximate_sync" default=""/>
   <arg name="queue_size" default=""/>
   <arg name="sync_tolerance" default=""/>
-  <!-- Matching backend plugin, e.g. embedded_stereo/cpu (nodelet default if ""). -->
+  <!-- Matching backend plugin: embedded_stereo/cpu or embedded_stereo/fpga (nodelet default
+       if ""). The FPGA backend's settings ("" = its defaults): device (uio:/dev/uioN for a
+       board, shm:NAME for fpga_emulator, model for the device model in-process), fallback
+       (embedded_stereo/cpu or none), device_timeout (seconds per band). emulator:=true starts
+       fpga_emulator serving `device` (shm:NAME), with emulator_args: more fpga_emulator
+       options, such as its inject option (see `rosrun embedded_stereo fpga_emulator -h`). -->
   <arg name="backend" default=""/>
+  <arg name="device" default=""/>
+  <arg name="fallback" default=""/>
+  <arg name="device_timeout" default=""/>
+  <arg name="emulator" default="false"/>
+  <arg name="emulator_args" default=""/>
   <!-- REP 118 depth: 32FC1 (metres, NaN invalid) or 16UC1 (millimetres, 0 invalid). -->
   <arg name="depth_encoding" default=""/>
   <!-- Every nodelet refuses frames of more pixels than this (nodelet default if "":
@@ -70,6 +80,12 @@
     <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"
           args="manager" output="$(arg manager_output)" launch-prefix="$(arg manager_prefix)"/>
 
+    <!-- The FPGA device without a board: respawned if it ends (its exit fault), as a board
+         that comes back; the backend probes it again and resumes on it. -->
+    <node if="$(arg emulator)" pkg="embedded_stereo" type="fpga_emulator" name="fpga_emulator"
+          args="--device $(arg device) $(arg emulator_args)" respawn="true" respawn_delay="1"
+          output="$(arg manager_output)"/>
+
     <node pkg="nodelet" type="nodelet" name="rectify"
           args="load embedded_stereo/rectify $(arg manager)">
       <param name="mode" value="$(arg rectify_mode)"/>
@@ -83,6 +99,9 @@
       <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)"/>
       <param if="$(eval arg('sync_tolerance') != '')" name="sync_tolerance" value="$(arg sync_tolerance)"/>
       <param if="$(eval arg('backend') != '')" name="backend" value="$(arg backend)"/>
+      <param if="$(eval arg('device') != '')" name="device" value="$(arg device)"/>
+      <param if="$(eval arg('fallback') != '')" name="fallback" value="$(arg fallback)"/>
+      <param if="$(eval arg('device_timeout') != '')" name="device_timeout" value="$(arg device_timeout)"/>
       <param if="$(eval arg('max_image_pixels') != '')" name="max_image_pixels" value="$(arg max_image_pixels)"/>
       <param if="$(eval arg('window_size') != '')" name="window_size" value="$(arg window_size)"/>
       <param if="$(eval arg('min_disparity') != '')" name="min_disparity" value="$(arg min_disparity)"/>

@@ -29,6 +29,11 @@
   <arg name="queue_size" default=""/>
   <arg name="sync_tolerance" default=""/>
   <arg name="backend" default=""/>
+  <arg name="device" default=""/>
+  <arg name="fallback" default=""/>
+  <arg name="device_timeout" default=""/>
+  <arg name="emulator" default="false"/>
+  <arg name="emulator_args" default=""/>
   <arg name="depth_encoding" default=""/>
   <arg name="max_image_pixels" default=""/>
   <arg name="manager_prefix" default=""/>
@@ -73,6 +78,11 @@
     <arg name="queue_size" value="$(arg queue_size)"/>
     <arg name="sync_tolerance" value="$(arg sync_tolerance)"/>
     <arg name="backend" value="$(arg backend)"/>
+    <arg name="device" value="$(arg device)"/>
+    <arg name="fallback" value="$(arg fallback)"/>
+    <arg name="device_timeout" value="$(arg device_timeout)"/>
+    <arg name="emulator" value="$(arg emulator)"/>
+    <arg name="emulator_args" value="$(arg emulator_args)"/>
     <arg name="depth_encoding" value="$(arg depth_encoding)"/>
     <arg name="max_image_pixels" value="$(arg max_image_pixels)"/>
     <arg name="manager_prefix" value="$(arg manager_prefix)"/>

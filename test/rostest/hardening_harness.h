@@ -156,25 +156,29 @@ class HardeningHarness {
     return found;
   }
 
-  // The value of `key` in the newest diagnostics status of a nodelet: diagnostic_updater
-  // names it "<node name without its leading slash>: processing".
-  std::string diagnostic(const std::string& nodelet, const std::string& key) {
+  // The value of `key` in the newest diagnostics status `task` of a nodelet: diagnostic_updater
+  // names it "<node name without its leading slash>: <task>" (tasks: processing, backend).
+  std::string diagnostic(const std::string& nodelet, const std::string& key, const std::string& task = "processing") {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::string name = (ns_ + "/" + nodelet).substr(1) + ": processing";
-    for (const auto& kv : diagnostics_) {
-      if (kv.first != name) continue;
-      for (const auto& value : kv.second.values)
-        if (value.key == key) return value.value;
-    }
+    const auto it = diagnostics_.find((ns_ + "/" + nodelet).substr(1) + ": " + task);
+    if (it == diagnostics_.end()) return "";
+    for (const auto& value : it->second.values)
+      if (value.key == key) return value.value;
     return "";
+  }
+  // The summary message of that status ("" if none yet).
+  std::string diagnosticSummary(const std::string& nodelet, const std::string& task) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = diagnostics_.find((ns_ + "/" + nodelet).substr(1) + ": " + task);
+    return it == diagnostics_.end() ? "" : it->second.message;
   }
   // Waits until that value reads as a number >= `least`; returns the last value read.
   double waitForDiagnostic(const std::string& nodelet, const std::string& key, double least,
-                           double timeout_s) {
+                           double timeout_s, const std::string& task = "processing") {
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
     double value = -1;
     while (ros::ok() && ros::WallTime::now() < deadline) {
-      const std::string text = diagnostic(nodelet, key);
+      const std::string text = diagnostic(nodelet, key, task);
       value = text.empty() ? -1 : std::atof(text.c_str());
       if (value >= least) break;
       ros::WallDuration(0.1).sleep();

@@ -22,13 +22,10 @@
 #include <memory>
 
 #include "../support/synthetic_scene.h"
-#include "embedded_stereo/backends/cpu_backend.h"
-#include "embedded_stereo/core/confidence_filter.h"
-#include "embedded_stereo/ros/disparity_image_conversion.h"
-#include "embedded_stereo/ros/image_conversion.h"
 #include "embedded_stereo/tools/stereo_options.h"
 #include "hardening_frames.h"
 #include "hardening_harness.h"
+#include "pipeline_reference.h"
 #include "synthetic_output_checks.h"
 
 namespace embedded_stereo {
@@ -98,61 +95,6 @@ class Hardening : public ::testing::Test {
     return t;
   }
 
-  // The disparity message the pipeline must publish for the rectified pair it published at
-  // `stamp`, computed by the core with the pipeline's options and `prefilter`.
-  static stereo_msgs::DisparityImage expectedDisparity(const ros::Time& stamp, const ros::Time& right_stamp,
-                                                       Prefilter prefilter,
-                                                       const sensor_msgs::CameraInfo& left_info,
-                                                       const sensor_msgs::CameraInfo& right_info,
-                                                       std::string* problem) {
-    stereo_msgs::DisparityImage expected;
-    const auto left = harness_->leftRect(stamp), right = harness_->rightRect(right_stamp);
-    if (!left || !right) {
-      *problem = "no rectified images recorded";
-      return expected;
-    }
-    cv::Mat left_view, right_view, left_grey, right_grey, left_buffer, right_buffer;
-    PixelEncoding le, re;
-    Status s = viewImage(*left, &left_view, &le);
-    if (s) s = viewImage(*right, &right_view, &re);
-    if (s) s = toGrey(left_view, le, &left_buffer, &left_grey);
-    if (s) s = toGrey(right_view, re, &right_buffer, &right_grey);
-    tools::StereoOptions options = setup_->options;
-    options.matcher.prefilter = prefilter;
-    ConfidenceFilter filter;
-    CpuBackend backend;
-    if (s) s = filter.setOptions(options.confidence);
-    if (s) s = backend.configure(options.matcher, filter.evidenceRequest());
-    MatchingEvidence evidence;
-    if (s) s = backend.compute(left_grey, right_grey, &evidence);
-    cv::Mat disparity, confidence;
-    ConfidenceStatistics statistics;
-    if (s) s = filter.apply(evidence, &disparity, &confidence, &statistics);
-    StereoGeometry geometry;
-    if (s) s = stereoGeometryFromCameraInfo(left_info, right_info, left_grey.size(), left_grey.size(), &geometry);
-    DisparityRange range{evidence.min_disparity, evidence.disparity_range, evidence.subpixel};
-    std_msgs::Header header = left_info.header;
-    header.stamp = stamp;
-    if (s) s = toDisparityImage(disparity, geometry, range, header, &expected);
-    if (!s) *problem = s.message();
-    return expected;
-  }
-
-  // Pixels of two 32FC1 images that differ (NaN equals NaN); -1 if the layouts differ.
-  static long differingPixels(const sensor_msgs::Image& a, const sensor_msgs::Image& b) {
-    if (a.encoding != "32FC1" || a.encoding != b.encoding || a.width != b.width ||
-        a.height != b.height || a.step != b.step || a.data.size() != b.data.size())
-      return -1;
-    long differing = 0;
-    for (size_t i = 0; i + 4 <= a.data.size(); i += 4) {
-      float x, y;
-      std::memcpy(&x, &a.data[i], 4);
-      std::memcpy(&y, &b.data[i], 4);
-      differing += !(x == y || (std::isnan(x) && std::isnan(y)));
-    }
-    return differing;
-  }
-
   // Publishes `frame` at `stamp` and checks that it is published correctly.
   static void expectPublishedCorrectly(const StereoFrameMessages& frame, const ros::Time& stamp,
                                        Prefilter prefilter, const std::string& what) {
@@ -173,19 +115,14 @@ class Hardening : public ::testing::Test {
     std::string problem;
     sensor_msgs::CameraInfo left_info = frame.left_info, right_info = frame.right_info;
     right_info.header.stamp = right_stamp;
+    const auto left = harness_->leftRect(stamp), right = harness_->rightRect(right_stamp);
+    ASSERT_TRUE(left && right) << "no rectified images recorded";
+    tools::StereoOptions options = setup_->options;
+    options.matcher.prefilter = prefilter;
     const stereo_msgs::DisparityImage expected =
-        expectedDisparity(stamp, right_stamp, prefilter, left_info, right_info, &problem);
+        referenceDisparity(*left, *right, options, left_info, right_info, stamp, &problem);
     ASSERT_EQ(problem, "");
-    EXPECT_EQ(differingPixels(disparity->image, expected.image), 0) << "disparity differs from the core's";
-    EXPECT_EQ(disparity->f, expected.f);
-    EXPECT_EQ(disparity->T, expected.T);
-    EXPECT_EQ(disparity->min_disparity, expected.min_disparity);
-    EXPECT_EQ(disparity->max_disparity, expected.max_disparity);
-    EXPECT_EQ(disparity->delta_d, expected.delta_d);
-    EXPECT_EQ(disparity->valid_window.x_offset, expected.valid_window.x_offset);
-    EXPECT_EQ(disparity->valid_window.y_offset, expected.valid_window.y_offset);
-    EXPECT_EQ(disparity->valid_window.width, expected.valid_window.width);
-    EXPECT_EQ(disparity->valid_window.height, expected.valid_window.height);
+    EXPECT_EQ(compareDisparity(*disparity, expected), "") << "the disparity is not the core's";
     if (frame.left.width != static_cast<uint32_t>(setup_->rig.width)) return;  // not the scene
     const DisparityFigures d = checkDisparity(*disparity, setup_->truth, setup_->mask, setup_->rig,
                                               kHardeningLeftFrame);

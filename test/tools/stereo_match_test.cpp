@@ -224,6 +224,42 @@ TEST_F(StereoMatchTest, DirectoryOrMultiDocumentConfigsAndUnwritableOutputsAreRe
   EXPECT_FALSE(std::filesystem::exists(fresh));
 }
 
+// Issue 8: the FPGA backend from the command line, on the in-process device model, writes
+// what the CPU backend writes, byte for byte.
+TEST_F(StereoMatchTest, TheFpgaBackendOnTheDeviceModelWritesTheCpusOutput) {
+  const std::string cpu_out = folder_.file("cpu.pfm"), fpga_out = folder_.file("fpga.pfm");
+  ToolRun run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--output", cpu_out});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--backend",
+                     "embedded_stereo/fpga", "--device", "model", "--output", fpga_out});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("backend: fpga\n"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("modelled hardware frame rate (Hz): "), std::string::npos) << run.out;
+  std::ifstream a(cpu_out, std::ios::binary), b(fpga_out, std::ios::binary);
+  const std::string cpu_bytes((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string fpga_bytes((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_FALSE(cpu_bytes.empty());
+  EXPECT_TRUE(cpu_bytes == fpga_bytes) << "the FPGA backend's disparity differs from the CPU's";
+  // A device that fails every frame: the fallback answers, the output is the same.
+  run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--backend",
+                     "embedded_stereo/fpga", "--device", "model:checksum:1", "--output", fpga_out});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("backend: cpu (fallback: checksum mismatch"), std::string::npos) << run.out;
+  // ... and without a fallback the run fails.
+  run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--backend",
+                     "embedded_stereo/fpga", "--device", "model:checksum:1", "--fallback", "none"});
+  EXPECT_EQ(run.exit_code, kExitFailure);
+  EXPECT_NE(run.err.find("frame dropped (fallback none)"), std::string::npos) << run.err;
+  for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
+           {"--left", left_, "--right", right_, "--device", "model"},                      // cpu + device
+           {"--left", left_, "--right", right_, "--backend", "embedded_stereo/gpu"},
+           {"--left", left_, "--right", right_, "--backend", "embedded_stereo/fpga", "--window-size", "13"},
+           {"--left", left_, "--right", right_, "--backend", "embedded_stereo/fpga", "--device", "usb:1"}}) {
+    run = stereoMatch(bad);
+    EXPECT_EQ(run.exit_code, kExitBadUsage) << bad.back() << ": " << run.err;
+  }
+}
+
 }  // namespace
 }  // namespace tools
 }  // namespace embedded_stereo

@@ -103,6 +103,11 @@ void DisparityNodelet::onInit() {
   diagnostics_.init(nh, private_nh, getName());
   diagnostics_.setSyncSource([this] { return sync_.statistics(); });
   loadBackend(backend_name_);
+  // The backend object lives as long as the nodelet; its status() has a lock of its own.
+  if (backend_) {
+    StereoBackend* backend = backend_.get();
+    diagnostics_.setBackendSource([backend] { return backend->status(); });
+  }
 
   config_server_.reset(new dynamic_reconfigure::Server<DisparityConfig>(config_mutex_, private_nh));
   config_server_->setCallback(boost::bind(&DisparityNodelet::configCb, this, _1, _2));
@@ -119,7 +124,31 @@ void DisparityNodelet::loadBackend(const std::string& name) {
     loader_.reset(new pluginlib::ClassLoader<StereoBackend>("embedded_stereo",
                                                             "embedded_stereo::StereoBackend"));
     backend_ = loader_->createUniqueInstance(name);
-    NODELET_INFO("matching backend '%s' loaded", name.c_str());
+    // The backend's own settings, as far as they are given (the FPGA backend's device,
+    // fallback, device_timeout).
+    BackendSettings settings;
+    ros::NodeHandle& private_nh = getPrivateNodeHandle();
+    for (const char* key : {"device", "fallback", "device_timeout"}) {
+      XmlRpc::XmlRpcValue value;
+      if (!private_nh.getParam(key, value)) continue;
+      if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
+        settings[key] = static_cast<std::string>(value);
+      } else if (value.getType() == XmlRpc::XmlRpcValue::TypeDouble) {
+        settings[key] = std::to_string(static_cast<double>(value));
+      } else if (value.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+        settings[key] = std::to_string(static_cast<int>(value));
+      } else {
+        settings[key] = "(not a string or number)";
+      }
+    }
+    const Status initialized = backend_->initialize(settings);
+    if (!initialized.ok()) {
+      NODELET_ERROR("matching backend '%s' refused its settings: %s. No disparity will be published.",
+                    name.c_str(), initialized.message().c_str());
+      backend_.reset();
+      return;
+    }
+    NODELET_INFO("matching backend '%s' loaded: %s", name.c_str(), backend_->status().summary.c_str());
   } catch (const std::exception& e) {
     std::string known;
     if (loader_) {

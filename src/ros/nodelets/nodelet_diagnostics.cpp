@@ -40,6 +40,28 @@ void NodeletDiagnostics::setSyncSource(std::function<SyncStatistics()> source) {
   sync_source_ = std::move(source);
 }
 
+void NodeletDiagnostics::setBackendSource(std::function<BackendStatus()> source) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    backend_source_ = std::move(source);
+  }
+  if (updater_) updater_->add("backend", this, &NodeletDiagnostics::reportBackend);
+}
+
+void NodeletDiagnostics::reportBackend(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::function<BackendStatus()> source;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    source = backend_source_;
+  }
+  const BackendStatus b = source ? source() : BackendStatus();
+  const unsigned char level = b.level == BackendStatus::kError ? diagnostic_msgs::DiagnosticStatus::ERROR
+                              : b.level == BackendStatus::kWarn ? diagnostic_msgs::DiagnosticStatus::WARN
+                                                                : diagnostic_msgs::DiagnosticStatus::OK;
+  status.summary(level, b.summary);
+  for (const auto& kv : b.values) status.add(kv.first, kv.second);
+}
+
 void NodeletDiagnostics::report(diagnostic_updater::DiagnosticStatusWrapper& status) {
   std::lock_guard<std::mutex> lock(mutex_);
   // Every problem since the last report makes the status WARN, each named in the summary.

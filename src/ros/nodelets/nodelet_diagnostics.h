@@ -12,6 +12,7 @@
 #include <diagnostic_updater/update_functions.h>
 #include <ros/ros.h>
 
+#include "embedded_stereo/backends/stereo_backend.h"
 #include "sync_statistics.h"
 
 namespace embedded_stereo {
@@ -30,9 +31,13 @@ class NodeletDiagnostics {
   void rejected(const std::string& reason);
   // Where the input synchronisation's statistics come from (called at each report).
   void setSyncSource(std::function<SyncStatistics()> source);
+  // Adds a "backend" status with the matching backend's level, summary and values (the FPGA
+  // backend: on the device / on the fallback, faults, modelled hardware frame rate).
+  void setBackendSource(std::function<BackendStatus()> source);
 
  private:
   void report(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void reportBackend(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   double min_rate_ = 1.0;
   double max_rate_ = 1000.0;
@@ -46,6 +51,7 @@ class NodeletDiagnostics {
   long rejected_ = 0, rejected_reported_ = 0;
   std::string last_rejection_;
   std::function<SyncStatistics()> sync_source_;
+  std::function<BackendStatus()> backend_source_;
   long unpaired_reported_ = 0, resets_reported_ = 0;
 };
 

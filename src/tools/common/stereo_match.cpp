@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <sstream>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "embedded_stereo/backends/cpu_backend.h"
+#include "embedded_stereo/backends/fpga_backend.h"
 #include "embedded_stereo/core/confidence_filter.h"
 #include "embedded_stereo/core/grey_image.h"
 #include "embedded_stereo/core/sad_matcher.h"
@@ -26,12 +28,15 @@ struct StereoMatchArguments {
   bool help = false;
   bool print_config = false;  // print the effective options as YAML instead of matching
   StereoOptions options;
+  std::string backend = "embedded_stereo/cpu";
+  BackendSettings backend_settings;  // --device, --fallback, --device-timeout
 };
 
 // Flags of the tool itself (besides one flag per option of the table).
 bool takesValue(const std::string& flag) {
   return flag == "left" || flag == "right" || flag == "output" || flag == "config" ||
-         flag == "repeat";
+         flag == "repeat" || flag == "backend" || flag == "device" || flag == "fallback" ||
+         flag == "device-timeout";
 }
 
 // Parses argv in order: --config loads its YAML where it stands and --raw switches off what
@@ -82,11 +87,21 @@ Status parseArguments(int argc, const char* const* argv, StereoMatchArguments* a
     } else if (flag == "config") {
       const Status s = loadOptionsYamlFile(value, &args->options);
       if (!s.ok()) return s;
+    } else if (flag == "backend") {
+      if (value != "embedded_stereo/cpu" && value != "embedded_stereo/fpga") {
+        return Status::Error("--backend '" + value + "': use embedded_stereo/cpu or embedded_stereo/fpga");
+      }
+      args->backend = value;
+    } else if (flag == "device" || flag == "fallback" || flag == "device-timeout") {
+      args->backend_settings[flag == "device-timeout" ? "device_timeout" : flag] = value;
     } else if (flag == "repeat") {
       const Status s = parseInt("--repeat", value, &args->repeat);
       if (!s.ok()) return s;
       if (args->repeat < 1) return Status::Error("--repeat must be >= 1");
     }
+  }
+  if (!args->backend_settings.empty() && args->backend != "embedded_stereo/fpga") {
+    return Status::Error("--device, --fallback and --device-timeout go with --backend embedded_stereo/fpga");
   }
   if (args->print_config) return validate(args->options);
   if (args->left.empty() || args->right.empty()) {
@@ -129,7 +144,7 @@ std::string stereoMatchUsage() {
   std::ostringstream u;
   u << "usage: stereo_match --left FILE --right FILE [--output FILE.pfm|FILE.png] [options]\n"
        "\n"
-       "Matches a rectified stereo pair with the CPU backend and the confidence filter.\n"
+       "Matches a rectified stereo pair with a matching backend and the confidence filter.\n"
        "  --left FILE, --right FILE  input images (8-bit grey or colour, 16-bit grey)\n"
        "  --output FILE              .pfm: float disparity, invalid = inf;\n"
        "                             .png: uint16 disparity x 256, invalid = 0\n"
@@ -137,6 +152,10 @@ std::string stereoMatchUsage() {
        "  --raw                      plain winner-take-all SAD: no prefilter, no subpixel, no checks\n"
        "  --repeat N                 run N times and print 'median_ms: <value>'\n"
        "  --print-config             print the effective options as YAML (no matching)\n"
+       "  --backend NAME             embedded_stereo/cpu (default) or embedded_stereo/fpga\n"
+       "  --device DEVICE            FPGA device: model, shm:NAME (fpga_emulator) or uio:/dev/uioN\n"
+       "  --fallback NAME            FPGA fallback: embedded_stereo/cpu (default) or none\n"
+       "  --device-timeout SECONDS   FPGA: longest wait for a band [1.0]\n"
        "  -h, --help                 this text\n"
        "Options (applied in the order given; booleans take true or false):\n";
   const StereoOptions defaults;
@@ -190,10 +209,16 @@ int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::os
     }
   }
 
-  CpuBackend backend;
+  std::unique_ptr<StereoBackend> backend;
+  if (args.backend == "embedded_stereo/fpga") {
+    backend.reset(new FpgaBackend);
+  } else {
+    backend.reset(new CpuBackend);
+  }
   ConfidenceFilter filter;
-  Status s = filter.setOptions(args.options.confidence);
-  if (s.ok()) s = backend.configure(args.options.matcher, filter.evidenceRequest());
+  Status s = backend->initialize(args.backend_settings);
+  if (s.ok()) s = filter.setOptions(args.options.confidence);
+  if (s.ok()) s = backend->configure(args.options.matcher, filter.evidenceRequest());
   if (!s.ok()) {
     err << "stereo_match: " << s.message() << "\n";
     return kExitBadUsage;
@@ -206,7 +231,7 @@ int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::os
   const int runs = std::max(1, args.repeat);
   for (int run = 0; run < runs; ++run) {
     const auto start = std::chrono::steady_clock::now();
-    s = backend.compute(left_grey, right_grey, &evidence);
+    s = backend->compute(left_grey, right_grey, &evidence);
     if (s.ok()) s = filter.apply(evidence, &disparity, &confidence, &statistics);
     const auto end = std::chrono::steady_clock::now();
     if (!s.ok()) {
@@ -217,7 +242,15 @@ int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::os
   }
 
   out << "image: " << left.cols << "x" << left.rows << "\n";
-  out << "backend: " << backend.capabilities().name << " (simd " << SadMatcher::simdName() << ")\n";
+  if (args.backend == "embedded_stereo/fpga") {
+    const BackendStatus status = backend->status();
+    out << "backend: " << evidence.backend << "\n";
+    for (const auto& kv : status.values) {
+      if (kv.first.rfind("modelled", 0) == 0) out << kv.first << ": " << kv.second << "\n";
+    }
+  } else {
+    out << "backend: " << backend->capabilities().name << " (simd " << SadMatcher::simdName() << ")\n";
+  }
   out << "valid_fraction: "
       << (statistics.pixels ? static_cast<double>(statistics.valid) / statistics.pixels : 0.0) << "\n";
   for (const auto& rejection : statistics.rejected) {
