@@ -19,8 +19,8 @@ endif()
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib sensor_msgs stereo_msgs std_msgs image_transport cv_bridge
   image_geometry message_filters dynamic_reconfigure diagnostic_updater rosbag
-  message_generation)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+  camera_info_manager tf2 tf2_ros tf2_sensor_msgs geometry_msgs message_generation)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
@@ -35,10 +35,11 @@ endif()
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES embedded_stereo_core embedded_stereo_backends embedded_stereo_ros
+  LIBRARIES embedded_stereo_core embedded_stereo_backends embedded_stereo_capture embedded_stereo_ros
   CATKIN_DEPENDS roscpp nodelet pluginlib sensor_msgs stereo_msgs std_msgs image_transport
                  cv_bridge image_geometry message_filters dynamic_reconfigure
-                 diagnostic_updater message_runtime
+                 diagnostic_updater camera_info_manager tf2 tf2_ros tf2_sensor_msgs
+                 geometry_msgs message_runtime
   DEPENDS OpenCV)
 
 # The real source directory (the workspace links to the repository), for ../shared/data.
@@ -64,7 +65,7 @@ endif()
 # ---- ros: message conversions (pure functions) and nodelets ---------------------------------
 file(GLOB ROS_SOURCES ${PROJECT_SOURCE_DIR}/src/ros/conversions/*.cpp)
 add_library(embedded_stereo_ros ${ROS_SOURCES})
-target_link_libraries(embedded_stereo_ros embedded_stereo_backends ${catkin_LIBRARIES})
+target_link_libraries(embedded_stereo_ros embedded_stereo_backends embedded_stereo_capture ${catkin_LIBRARIES})
 add_dependencies(embedded_stereo_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 file(GLOB NODELET_SOURCES ${PROJECT_SOURCE_DIR}/src/ros/nodelets/*.cpp)
@@ -103,7 +104,7 @@ endif()
 
 # ---- install: everything a user runs, so that a released package (bloom, Debian) runs its
 # own tools and demo (scripts/install_check.sh runs both from the install space alone) --------
-install(TARGETS embedded_stereo_core embedded_stereo_backends embedded_stereo_ros
+install(TARGETS embedded_stereo_core embedded_stereo_backends embedded_stereo_capture embedded_stereo_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 foreach(main ${TOOL_MAINS})
@@ -147,8 +148,8 @@ if(CATKIN_ENABLE_TESTING)
   add_library(embedded_stereo_test_support ${TEST_SUPPORT} test/support/test_data.h)
   set_target_properties(embedded_stereo_test_support PROPERTIES LINKER_LANGUAGE CXX)
   target_compile_definitions(embedded_stereo_test_support PUBLIC ${TEST_DEFS})
-  target_link_libraries(embedded_stereo_test_support embedded_stereo_backends ${OpenCV_LIBRARIES})
-  foreach(layer core backends ros tools)
+  target_link_libraries(embedded_stereo_test_support embedded_stereo_backends embedded_stereo_capture ${OpenCV_LIBRARIES})
+  foreach(layer core backends capture ros tools)
     file(GLOB_RECURSE LAYER_TESTS ${PROJECT_SOURCE_DIR}/test/${layer}/*_test.cpp)
     foreach(t ${LAYER_TESTS})
       get_filename_component(name ${t} NAME_WE)

@@ -50,3 +50,10 @@ target_link_libraries(embedded_stereo_backends embedded_stereo_core rt)
 # fpga_emulator: the device served on a shared-memory file (shm:NAME).
 add_executable(fpga_emulator ${PROJECT_SOURCE_DIR}/src/backends/fpga/fpga_emulator_main.cpp)
 target_link_libraries(fpga_emulator embedded_stereo_backends)
+
+# capture: camera sources without ROS (V4L2 devices, side-by-side frames, image files and
+# video, the FPGA's camera interfaces), their decoding and the pairing of left and right
+# frames by timestamp (src/capture/).
+file(GLOB_RECURSE CAPTURE_SOURCES ${PROJECT_SOURCE_DIR}/src/capture/*.cpp)
+add_library(embedded_stereo_capture ${CAPTURE_SOURCES})
+target_link_libraries(embedded_stereo_capture embedded_stereo_backends ${OpenCV_LIBRARIES})

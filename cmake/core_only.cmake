@@ -1,7 +1,7 @@
 # Plain-CMake build of the ROS-free layers and their tests (no catkin, no ROS):
 #   cmake -S . -B /tmp/build_core -DEMBEDDED_STEREO_CORE_ONLY=ON && make -C /tmp/build_core -j2
 #   ctest --test-dir /tmp/build_core
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(GTest REQUIRED)
@@ -21,8 +21,8 @@ target_compile_definitions(embedded_stereo_test_support PUBLIC
   EMBEDDED_STEREO_SOURCE_DIR="${EMBEDDED_STEREO_REAL_SOURCE_DIR}"
   EMBEDDED_STEREO_FPGA_EMULATOR="$<TARGET_FILE:fpga_emulator>"
                 EMBEDDED_STEREO_FPGA_VERILOG_INCLUDE="${FPGA_INTERFACE_VERILOG}")
-target_link_libraries(embedded_stereo_test_support embedded_stereo_backends ${OpenCV_LIBRARIES})
-foreach(layer core backends)
+target_link_libraries(embedded_stereo_test_support embedded_stereo_backends embedded_stereo_capture ${OpenCV_LIBRARIES})
+foreach(layer core backends capture)
   file(GLOB_RECURSE LAYER_TESTS ${PROJECT_SOURCE_DIR}/test/${layer}/*_test.cpp)
   foreach(t ${LAYER_TESTS})
     get_filename_component(name ${t} NAME_WE)

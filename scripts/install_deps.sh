@@ -16,7 +16,8 @@ PACKAGES=(
   libnodeletlib-dev libnodeletlib-tools pluginlib-dev
   # image pipeline pieces
   libimage-transport-dev libcv-bridge-dev python3-cv-bridge libimage-geometry-dev
-  libcamera-info-manager-dev libtf2-ros-dev libstereo-msgs-dev
+  libcamera-info-manager-dev libtf2-ros-dev libtf2-sensor-msgs-dev libtf2-eigen-dev
+  libgeometry-msgs-dev libstereo-msgs-dev
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   libdiagnostic-updater-dev
   # libraries and tests
