@@ -19,15 +19,17 @@ endif()
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib sensor_msgs stereo_msgs std_msgs image_transport cv_bridge
   image_geometry message_filters dynamic_reconfigure diagnostic_updater rosbag
-  camera_info_manager tf2 tf2_ros tf2_sensor_msgs geometry_msgs message_generation)
+  camera_info_manager tf2 tf2_ros tf2_sensor_msgs tf2_geometry_msgs geometry_msgs message_generation)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
-# Messages and dynamic_reconfigure: every file in msg/ and cfg/.
+# Messages, services and dynamic_reconfigure: every file in msg/, srv/ and cfg/.
 file(GLOB MSG_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
 add_message_files(FILES ${MSG_FILES})
-generate_messages(DEPENDENCIES std_msgs sensor_msgs stereo_msgs)
+file(GLOB SRV_FILES RELATIVE ${PROJECT_SOURCE_DIR}/srv ${PROJECT_SOURCE_DIR}/srv/*.srv)
+add_service_files(FILES ${SRV_FILES})
+generate_messages(DEPENDENCIES std_msgs sensor_msgs stereo_msgs geometry_msgs)
 file(GLOB CFG_FILES ${PROJECT_SOURCE_DIR}/cfg/*.cfg)
 if(CFG_FILES)
   generate_dynamic_reconfigure_options(${CFG_FILES})
@@ -38,7 +40,7 @@ catkin_package(
   LIBRARIES embedded_stereo_core embedded_stereo_backends embedded_stereo_capture embedded_stereo_ros
   CATKIN_DEPENDS roscpp nodelet pluginlib sensor_msgs stereo_msgs std_msgs image_transport
                  cv_bridge image_geometry message_filters dynamic_reconfigure
-                 diagnostic_updater camera_info_manager tf2 tf2_ros tf2_sensor_msgs
+                 diagnostic_updater camera_info_manager tf2 tf2_ros tf2_sensor_msgs tf2_geometry_msgs
                  geometry_msgs message_runtime
   DEPENDS OpenCV)
 

@@ -1,9 +1,18 @@
 <library path="lib/libembedded_stereo_nodelets">
+  <class name="embedded_stereo/capture" type="embedded_stereo::CaptureNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      A stereo source (two V4L2 devices, one side-by-side device, image-pair files or a
+      side-by-side video, the FPGA's cameras) to left|right/image_raw and left|right/camera_info
+      (camera_info_manager, left|right/set_camera_info), both views with the pair's stamp.
+    </description>
+  </class>
   <class name="embedded_stereo/rectify" type="embedded_stereo::RectifyNodelet"
          base_class_type="nodelet::Nodelet">
     <description>
       left|right/image_raw (+ camera_info) to left|right/image_rect (mono8) and image_rect_color;
-      mode none (zero-copy pass-through) or calibrated (undistort and rectify).
+      mode none (zero-copy pass-through), calibrated (undistort and rectify) or affine (the
+      right image turned and shifted, with left|right/camera_info_rect and ~estimate_affine).
     </description>
   </class>
   <class name="embedded_stereo/disparity" type="embedded_stereo::DisparityNodelet"
@@ -24,6 +33,13 @@
     <description>
       disparity + left/image_rect_color + camera_infos to points2 (organized PointCloud2 x, y,
       z, rgb) and depth (REP 118, 32FC1 metres or 16UC1 millimetres).
+    </description>
+  </class>
+  <class name="embedded_stereo/stereo_rig" type="embedded_stereo::StereoRigNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      The rig's frames as tf2 static transforms: [parent_frame ->] base_frame -> left optical
+      -> right optical, from left|right/camera_info (baseline) and the rig's pose parameters.
     </description>
   </class>
 </library>

@@ -29,6 +29,7 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_sensor_msgs</depend>
+  <depend>tf2_geometry_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>libopencv-dev</depend>
   <depend>eigen</depend>

@@ -1,8 +1,10 @@
 // Speed of our SAD matcher against OpenCV's StereoBM in the same process (issue 2 benchmark),
-// the cost of the confidence filter relative to matching, and the FPGA offload (modelled
-// hardware frame rate, host-side cost; fpga_offload.cpp). Not a test: it prints tables.
+// the cost of the confidence filter relative to matching, affine rectification against the
+// full remap of calibrated rectification, and the FPGA offload (modelled hardware frame rate,
+// host-side cost; fpga_offload.cpp). Not a test: it prints tables.
 //
-//   stereo_benchmark [--repeat N] [--fpga-only]   (N timed frames per measurement, default 15)
+//   stereo_benchmark [--repeat N] [--fpga-only | --rectification-only]
+//   (N timed frames per measurement, default 15)
 //
 // Ours: CpuBackend, prefilter none, subpixel off, no checks: plain winner-take-all SAD, which
 // still produces the whole evidence (best and second-best cost and disparity, right-view
@@ -27,6 +29,7 @@
 
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/core/confidence_filter.h"
+#include "embedded_stereo/core/rectification/affine_rectifier.h"
 #include "embedded_stereo/core/sad_matcher.h"
 #include "fpga_offload.h"
 
@@ -232,26 +235,75 @@ void runConfidenceCosts(const BenchmarkCase& c, int repeat) {
   }
 }
 
+// Affine rectification (AffineRectifier: fixed-point maps, integer bilinear) against what
+// calibrated mode does per frame (cv::remap, INTER_LINEAR, with the CV_16SC2 + CV_16UC1 maps of
+// cv::initUndistortRectifyMap), on the same 640x480 mono8 right images. Alternated twice, the
+// smaller median of each kept.
+void runRectificationCosts(int repeat) {
+  const cv::Size size(640, 480);
+  const StereoPair pair = makePair(size.width, size.height);
+  AffineCorrection correction;
+  correction.roll_degrees = 1.5;
+  correction.ty = 3.2;
+  correction.tx = -2.7;
+  AffineRectifier affine;
+  check(affine.configure(correction, size), "affine configure");
+  const cv::Matx33d k(500, 0, 319.5, 0, 500, 239.5, 0, 0, 1);
+  const cv::Vec<double, 5> distortion(-0.2, 0.05, 0.001, -0.001, 0.0);
+  cv::Matx33d r;
+  cv::Rodrigues(cv::Vec3d(0.002, -0.003, 1.5 * CV_PI / 180.0), r);
+  cv::Mat map1, map2;
+  cv::initUndistortRectifyMap(k, distortion, r, k, size, CV_16SC2, map1, map2);
+  cv::Mat affine_out, remap_out;
+  auto run_affine = [&] { check(affine.apply(pair.right, &affine_out), "affine apply"); };
+  auto run_remap = [&] { cv::remap(pair.right, remap_out, map1, map2, cv::INTER_LINEAR); };
+  std::printf("\nrectification: affine vs calibrated remap, %dx%d mono8, ms per frame "
+              "(ratio = remap / affine, >= 1: affine at least as fast)\n", size.width, size.height);
+  std::printf("  %-7s | %9s %9s %6s | %s\n", "threads", "affine", "remap", "ratio", "");
+  for (const bool single_thread : {true, false}) {
+    cv::setNumThreads(single_thread ? 1 : -1);
+    double a = 1e30, m = 1e30;
+    for (int round = 0; round < 2; ++round) {
+      if (single_thread) {
+        a = std::min(a, medianCpuMilliseconds(repeat, run_affine));
+        m = std::min(m, medianCpuMilliseconds(repeat, run_remap));
+      } else {
+        a = std::min(a, timeFrames(repeat, run_affine).wall_ms);
+        m = std::min(m, timeFrames(repeat, run_remap).wall_ms);
+      }
+    }
+    std::printf("  %-7s | %9.3f %9.3f %6.2f | %s\n", single_thread ? "1" : "all", a, m, m / a,
+                single_thread ? "thread CPU time" : "wall time");
+  }
+  std::printf("  maps: affine 8 bytes/pixel (x, y in 1/256 px, int32), remap 6 (CV_16SC2 + CV_16UC1)\n");
+}
+
 }  // namespace
 }  // namespace embedded_stereo
 
 int main(int argc, char** argv) {
   using embedded_stereo::BenchmarkCase;
   int repeat = 15;
-  bool fpga_only = false;
+  bool fpga_only = false, rectification_only = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
       repeat = std::atoi(argv[++i]);
     } else if (std::strcmp(argv[i], "--fpga-only") == 0) {
       fpga_only = true;
+    } else if (std::strcmp(argv[i], "--rectification-only") == 0) {
+      rectification_only = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--fpga-only]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--fpga-only | --rectification-only]\n", argv[0]);
       return 2;
     }
   }
   if (repeat < 1) {
     std::fprintf(stderr, "--repeat must be >= 1\n");
     return 2;
+  }
+  if (rectification_only) {
+    embedded_stereo::runRectificationCosts(repeat);
+    return 0;
   }
   const std::vector<BenchmarkCase> cases{{352, 288, 32, 7}, {640, 480, 64, 9}, {1280, 720, 128, 9}};
   const embedded_stereo::StereoPair sample = embedded_stereo::makePair(64, 48);
@@ -267,6 +319,7 @@ int main(int argc, char** argv) {
     for (const BenchmarkCase& c : cases) embedded_stereo::runMatchingCase(c, single_thread, repeat);
   }
   if (!fpga_only) embedded_stereo::runConfidenceCosts(cases[1], repeat);
+  if (!fpga_only) embedded_stereo::runRectificationCosts(repeat);
   embedded_stereo::runFpgaOffload(
       {{"352x288/32/7x7 plain SAD", 352, 288, 32, 7, false},
        {"640x480/64/9x9 plain SAD", 640, 480, 64, 9, false},

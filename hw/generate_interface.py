@@ -39,6 +39,11 @@ def check(spec):
             if used & mask or mask >> 16:
                 sys.exit(f"field {r['name']}.{f['name']} overlaps another or leaves 16 bits")
             used |= mask
+    cam = spec["camera"]
+    if not 0 < cam["min_width"] <= cam["max_width"] or not 0 < cam["min_height"] <= cam["max_height"]:
+        sys.exit("camera: min_width/height must be positive and at most max_width/height")
+    if cam["max_buffers"] not in (1, 2):
+        sys.exit("camera: max_buffers must be 1 or 2 (READY_0, READY_1)")
     words = [w["word"] for w in spec["memory"]["result_words"]]
     if sorted(words) != list(range(spec["memory"]["result_words_per_pixel"])):
         sys.exit("result_words must number the words 0 .. result_words_per_pixel - 1 once each")
@@ -116,7 +121,24 @@ def cpp(spec):
         for name, bit, width, desc in fields_of(w):
             out.append(f"constexpr uint16_t {w['name']}_{name} = {((1 << width) - 1) << bit:#06x};  // {desc}")
             out.append(f"constexpr int {w['name']}_{name}_SHIFT = {bit};")
+    cam = spec["camera"]
     out += ["}  // namespace result", "",
+            "// The camera interfaces (registers CAMERA_*).", "namespace camera {",
+            f"constexpr int kMinWidth = {cam['min_width']};",
+            f"constexpr int kMaxWidth = {cam['max_width']};",
+            f"constexpr int kMinHeight = {cam['min_height']};",
+            f"constexpr int kMaxHeight = {cam['max_height']};",
+            f"constexpr int kMaxBuffers = {cam['max_buffers']};",
+            f"constexpr bool kFormatGrey = {'true' if 'grey' in cam['pixel_formats'] else 'false'};",
+            f"constexpr double kPixelClockHz = {cam['pixel_clock_hz']:.1f};",
+            f"constexpr uint32_t kSignalTimeoutCycles = {cam['signal_timeout_cycles']};",
+            "// Words of one frame (two pixels a word, rows of (width + 1) / 2 words).",
+            "constexpr uint32_t frameWords(uint32_t width, uint32_t height) { return (width + 1) / 2 * height; }",
+            "// SRAM word address of view `view` (0 left, 1 right) of buffer `buffer`, from CAMERA_BASE.",
+            "constexpr uint32_t frameOffset(uint32_t buffer, uint32_t view, uint32_t frame_words) {",
+            "  return (2 * buffer + view) * frame_words;",
+            "}",
+            "}  // namespace camera", "",
             "// Every register, for tests and tools that list them.",
             "struct RegisterInfo {", "  const char* name;", "  uint32_t offset;",
             "  char access;  // 'r' read-only, 'w' read-write, 'c' write-1 command", "};",
@@ -143,7 +165,11 @@ def verilog(spec):
            f"localparam integer ES_PARALLEL_DISPARITIES = {lim['parallel_disparities']};",
            f"localparam integer ES_RESULT_WORDS = {mem['result_words_per_pixel']};",
            f"localparam integer ES_RESULT_WORDS_WITHOUT_NEIGHBOUR_COSTS = {mem['result_words_without_neighbour_costs']};",
-           f"localparam [15:0] ES_NO_COST = 16'h{mem['no_cost']:04X};"]
+           f"localparam [15:0] ES_NO_COST = 16'h{mem['no_cost']:04X};",
+           f"localparam integer ES_CAMERA_MAX_WIDTH = {spec['camera']['max_width']};",
+           f"localparam integer ES_CAMERA_MAX_HEIGHT = {spec['camera']['max_height']};",
+           f"localparam integer ES_CAMERA_MAX_BUFFERS = {spec['camera']['max_buffers']};",
+           f"localparam integer ES_CAMERA_SIGNAL_TIMEOUT_CYCLES = {spec['camera']['signal_timeout_cycles']};"]
     for r in spec["registers"]:
         out.append(f"localparam [14:0] ES_REG_{r['name']} = 15'h{r['offset']:04X};")
         for name, bit, width, _ in fields_of(r):
@@ -202,6 +228,37 @@ def markdown_tables(spec):
             f"| CPU bus word | {t['cpu_bus_word_ns']} ns |",
             f"| pipeline fill per output row | {t['row_latency_cycles']} cycles |",
             f"| start-up per run | {t['start_cycles']} cycles |"]
+    out += ["", camera_tables(spec)]
+    return "\n".join(out)
+
+
+def camera_tables(spec):
+    """The camera interfaces' limits and what their frame buffers leave of the SRAM."""
+    cam, words = spec["camera"], spec["device"]["sram_words"]
+    out = ["| camera limit | value |", "| --- | --- |",
+           f"| line | {cam['min_width']}..{cam['max_width']} pixels |",
+           f"| frame | {cam['min_height']}..{cam['max_height']} lines |",
+           f"| pixel formats | {', '.join(cam['pixel_formats'])} |",
+           f"| frame buffers | 1..{cam['max_buffers']} pairs |",
+           f"| camera pixel clock (device model) | {cam['pixel_clock_hz'] / 1e6:g} MHz |",
+           f"| no frame start for | {cam['signal_timeout_cycles']} cycles "
+           f"({cam['signal_timeout_cycles'] / spec['timing']['logic_clock_hz']:.2f} s): `SIGNAL_LOST` |",
+           "", f"What the frame buffers take of the {words} SRAM words (two pixels a word, both views; "
+           "`CAMERA_BUFFERS` 1 or 2); the rest is the core's for its bands:", "",
+           "| frame | a frame | 1 buffer (a pair) | 2 buffers (double) | left to the core, double | verdict |",
+           "| --- | --- | --- | --- | --- | --- |"]
+    for width, height in cam["budget_sizes"]:
+        frame = (width + 1) // 2 * height
+        single, double = 2 * frame, 4 * frame
+        if double <= words:
+            verdict, left = "double buffered", f"{words - double} words ({100.0 * (words - double) / words:.1f} %)"
+        elif single <= words:
+            verdict, left = (f"single buffered only: double needs {double} words, "
+                             f"{double - words} more than the SRAM; `BAD_MEMORY`"), "-"
+        else:
+            verdict, left = "does not fit", "-"
+        out.append(f"| {width}x{height} | {frame} words | {single} words ({100.0 * single / words:.1f} %) | "
+                   f"{double} words ({100.0 * double / words:.1f} %) | {left} | {verdict} |")
     return "\n".join(out)
 
 

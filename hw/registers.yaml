@@ -53,6 +53,8 @@ registers:
       - {name: RIGHT_VIEW, bit: 2, description: "right-view disparity in result word 1"}
       - {name: SECOND_BEST, bit: 3, description: "second best outside best +-1 in result words 0 and 3"}
       - {name: NEIGHBOUR_COSTS, bit: 4, description: "costs at best-1 and best+1 in result words 4 and 5 (RESULT_WORDS 6)"}
+      - {name: CAMERA_LEFT, bit: 5, description: "a camera interface for the left camera (registers CAMERA_*); clear: none"}
+      - {name: CAMERA_RIGHT, bit: 6, description: "a camera interface for the right camera; stereo capture needs both bits"}
   - {name: LIMIT_MAX_WIDTH, offset: 0x03, access: ro, description: "widest input row, pixels (limits.max_width)"}
   - {name: LIMIT_MAX_RANGE, offset: 0x04, access: ro, description: "most disparities per pixel (limits.max_range)"}
   - {name: LIMIT_WINDOWS, offset: 0x05, access: ro, description: "bit k set: window 2k+1 supported"}
@@ -104,14 +106,70 @@ registers:
   - {name: RESETS, offset: 0x26, access: ro, description: "RESET commands taken since power-up (wraps)"}
   - {name: SCRATCH, offset: 0x27, access: rw, description: "free for the host (tests)"}
 
+  # The camera interfaces (thesis 2.6: both cameras wired to the FPGA, which listens to their
+  # PCLK, HSYNC, VSYNC and Y0-Y7): a block of its own beside the core. It writes each pair of
+  # frames into a buffer in SRAM, two pixels a word as the core's input bands, and latches the
+  # cycle counter at each view's first pixel. Present when CAPABILITIES.CAMERA_LEFT and
+  # CAMERA_RIGHT are set; a device without it reads 0 there.
+  - name: CAMERA_CONTROL
+    offset: 0x40
+    access: wc
+    description: "camera commands; the device clears every bit but IRQ_ENABLE when it has taken them"
+    fields:
+      - {name: STOP, bit: 0, description: "stop capturing now (a pair being written is abandoned), clear ERROR"}
+      - {name: START, bit: 1, description: "capture pairs from the next frame start on, into the free buffers"}
+      - {name: SINGLE, bit: 2, description: "capture the next pair only, then stop"}
+      - {name: IRQ_ENABLE, bit: 3, description: "raise the camera interrupt when a pair is complete or capture fails (kept while set)"}
+      - {name: RELEASE_0, bit: 4, description: "the host is done with buffer 0: clear READY_0, the buffer may be written again"}
+      - {name: RELEASE_1, bit: 5, description: "the same for buffer 1"}
+      - {name: LATCH_CLOCK, bit: 6, description: "copy the cycle counter into CAMERA_CLOCK"}
+  - name: CAMERA_STATUS
+    offset: 0x41
+    access: ro
+    description: "state of the camera interfaces"
+    fields:
+      - {name: RUNNING, bit: 0, description: "capturing (START, or SINGLE until its pair is complete)"}
+      - {name: READY_0, bit: 1, description: "buffer 0 holds a complete pair the host has not released"}
+      - {name: READY_1, bit: 2, description: "buffer 1 holds a complete pair the host has not released"}
+      - {name: ERROR, bit: 3, description: "capture stopped on an error; ERROR_CODE says why (cleared by STOP)"}
+      - {name: NEWEST, bit: 4, description: "the buffer of the newest complete pair"}
+      - {name: ERROR_CODE, bit: 8, width: 8, description: "see error_codes"}
+  - {name: CAMERA_WIDTH, offset: 0x42, access: rw, description: "pixels per line of both cameras (camera.min_width .. LIMIT_CAMERA_MAX_WIDTH)"}
+  - {name: CAMERA_HEIGHT, offset: 0x43, access: rw, description: "lines per frame of both cameras (camera.min_height .. LIMIT_CAMERA_MAX_HEIGHT)"}
+  - {name: CAMERA_FORMAT, offset: 0x44, access: rw, description: "pixel format: 0 grey (Y0-Y7, the cameras in 8-bit mode; UV is not wired)"}
+  - {name: CAMERA_BUFFERS, offset: 0x45, access: rw, description: "pairs of frame buffers, 1 or 2 (2: the host reads one pair while the next is written); 0: none, the whole SRAM is the core's"}
+  - {name: CAMERA_BASE_LO, offset: 0x46, access: rw, description: "SRAM word address of the frame buffers, bits 0-15: view v (0 left, 1 right) of buffer b at CAMERA_BASE + (2b + v) x frame words"}
+  - {name: CAMERA_BASE_HI, offset: 0x47, access: rw, description: "bits 16-18"}
+  - {name: LIMIT_CAMERA_MAX_WIDTH, offset: 0x48, access: ro, description: "widest camera line, pixels (camera.max_width)"}
+  - {name: LIMIT_CAMERA_MAX_HEIGHT, offset: 0x49, access: ro, description: "most camera lines (camera.max_height)"}
+  - {name: CAMERA_FRAME_COUNT, offset: 0x4A, access: ro, description: "pairs written into a buffer since power-up (wraps)"}
+  - {name: CAMERA_PAIRS_DROPPED, offset: 0x4B, access: ro, description: "pairs not written because the host held every buffer, since power-up (wraps)"}
+  - {name: CAMERA_ERRORS, offset: 0x4C, access: ro, description: "captures ended with ERROR since power-up (wraps)"}
+  - {name: CAMERA_CLOCK_LO, offset: 0x4E, access: ro, description: "the cycle counter (logic clock, free-running from power-up) at the last LATCH_CLOCK, bits 0-15"}
+  - {name: CAMERA_CLOCK_HI, offset: 0x4F, access: ro, description: "bits 16-31"}
+  - {name: CAMERA_SEQUENCE_0, offset: 0x50, access: ro, description: "CAMERA_FRAME_COUNT of the pair in buffer 0 (its number, from 0)"}
+  - {name: CAMERA_SEQUENCE_1, offset: 0x51, access: ro, description: "the same for buffer 1"}
+  - {name: CAMERA_LEFT_STAMP_0_LO, offset: 0x52, access: ro, description: "cycle counter at the first pixel of buffer 0's left frame, bits 0-15"}
+  - {name: CAMERA_LEFT_STAMP_0_HI, offset: 0x53, access: ro, description: "bits 16-31"}
+  - {name: CAMERA_RIGHT_STAMP_0_LO, offset: 0x54, access: ro, description: "cycle counter at the first pixel of buffer 0's right frame, bits 0-15"}
+  - {name: CAMERA_RIGHT_STAMP_0_HI, offset: 0x55, access: ro, description: "bits 16-31"}
+  - {name: CAMERA_LEFT_STAMP_1_LO, offset: 0x56, access: ro, description: "the same for buffer 1's left frame, bits 0-15"}
+  - {name: CAMERA_LEFT_STAMP_1_HI, offset: 0x57, access: ro, description: "bits 16-31"}
+  - {name: CAMERA_RIGHT_STAMP_1_LO, offset: 0x58, access: ro, description: "the same for buffer 1's right frame, bits 0-15"}
+  - {name: CAMERA_RIGHT_STAMP_1_HI, offset: 0x59, access: ro, description: "bits 16-31"}
+
 error_codes:
   - {name: NONE, value: 0, description: "no error"}
-  - {name: BAD_GEOMETRY, value: 1, description: "WIDTH, HEIGHT, STRIDE or the output rows out of range"}
+  - {name: BAD_GEOMETRY, value: 1, description: "WIDTH, HEIGHT, STRIDE or the output rows out of range (camera: CAMERA_WIDTH or CAMERA_HEIGHT, CAMERA_BUFFERS)"}
   - {name: BAD_WINDOW, value: 2, description: "WINDOW not an odd size the core has"}
   - {name: BAD_RANGE, value: 3, description: "RANGE or MIN_DISPARITY out of range"}
   - {name: BAD_PREFILTER, value: 4, description: "PREFILTER or PREFILTER_CAP not supported"}
-  - {name: BAD_MEMORY, value: 5, description: "a buffer leaves the SRAM or buffers overlap"}
+  - {name: BAD_MEMORY, value: 5, description: "a buffer leaves the SRAM or buffers overlap (the core's buffers and the camera's frame buffers while CAMERA_BUFFERS > 0 included)"}
   - {name: BAD_RESULT_WORDS, value: 6, description: "RESULT_WORDS neither 4 nor 6"}
+  - {name: NO_CAMERA, value: 7, description: "camera: the device has no camera interfaces"}
+  - {name: BAD_CAMERA_FORMAT, value: 8, description: "camera: CAMERA_FORMAT not a format the interfaces have"}
+  - {name: SIGNAL_LOST, value: 9, description: "camera: no frame start from a camera for camera.signal_timeout_cycles"}
+  - {name: FRAME_SIZE, value: 10, description: "camera: a camera delivered a frame of another size than CAMERA_WIDTH x CAMERA_HEIGHT"}
 
 # The band in SRAM and the results, per output pixel. Each result row is RESULT_WORDS planes
 # of WIDTH words, one per result word: word k of pixel x in result row j is at
@@ -137,3 +195,17 @@ memory:
     - {name: SECOND_COST, word: 3, description: "SAD of the second best outside best +-1"}
     - {name: COST_MINUS, word: 4, description: "SAD at best - 1 (no_cost: not searched or no candidate); RESULT_WORDS 6 only"}
     - {name: COST_PLUS, word: 5, description: "SAD at best + 1; RESULT_WORDS 6 only"}
+
+# The camera interfaces (registers CAMERA_*): what they take, and how the device model's
+# cameras (COMedia C3038, OmniVision OV6630, thesis 2.6) deliver.
+camera:
+  min_width: 16
+  max_width: 640            # a line FIFO of one block RAM per camera (320 words)
+  min_height: 16
+  max_height: 480
+  max_buffers: 2            # double buffering: the host reads one pair while the next is written
+  pixel_formats: [grey]     # CAMERA_FORMAT 0; Y0-Y7 only are wired (thesis Table 2-5)
+  pixel_clock_hz: 18000000  # PCLK of the cameras in 8-bit mode (about 18 MHz, thesis 2.6)
+  signal_timeout_cycles: 67108864  # 2^26 logic cycles (1.34 s) without a frame start: SIGNAL_LOST
+  # Frame sizes the documentation's SRAM budget lists (what fits the SRAM, single and double buffered).
+  budget_sizes: [[640, 480], [352, 288], [320, 240], [640, 409]]

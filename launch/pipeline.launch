@@ -5,6 +5,7 @@
          -> disparity -> disparity_raw, matching
          -> confidence_filter -> disparity, confidence, statistics
          -> point_cloud -> points2, depth
+       stereo_rig: the rig's frames in tf2 (from the camera_infos' baseline)
      Parameters: `config` (flat YAML of matching and confidence parameters, as
      config/default.yaml and `stereo_match` with its config option) is loaded into the private namespaces of
      the disparity and confidence_filter nodelets; each parameter arg left at "" keeps the
@@ -20,9 +21,32 @@
        environment for sanitizer builds; "" = none. -->
   <arg name="manager_prefix" default=""/>
   <arg name="config" default="$(find embedded_stereo)/config/default.yaml"/>
-  <!-- rectify: calibrated (undistort + rectify from camera_info, as image_proc) or none
-       (zero-copy pass-through for already rectified input). -->
+  <!-- rectify: calibrated (undistort + rectify from camera_info, as image_proc), none
+       (zero-copy pass-through for already rectified input) or affine (thesis 4.5.1: the right
+       image turned and shifted by the correction in affine_file, settable at run time with
+       dynamic_reconfigure and self-calibrated by the service rectify/estimate_affine; the
+       later stages then read left|right/camera_info_rect, consistent with the correction). -->
   <arg name="rectify_mode" default="calibrated"/>
+  <arg name="affine_file" default="$(find embedded_stereo)/config/affine_identity.yaml"/>
+  <!-- mode affine: re-estimate the correction every monitor_period seconds from live frames
+       and warn when the rig has moved (0 = off). -->
+  <arg name="monitor_period" default="0"/>
+  <!-- The rig in tf2 (stereo_rig nodelet): [rig_parent_frame ->] rig_frame -> left optical ->
+       right optical (frame_ids of the camera_infos), the rig's pose in rig_parent_frame given
+       by rig_x, rig_y, rig_z (m), rig_roll, rig_pitch, rig_yaw (rad). -->
+  <arg name="publish_rig" default="true"/>
+  <arg name="rig_frame" default="stereo_rig"/>
+  <arg name="rig_parent_frame" default=""/>
+  <arg name="rig_x" default="0"/>
+  <arg name="rig_y" default="0"/>
+  <arg name="rig_z" default="0"/>
+  <arg name="rig_roll" default="0"/>
+  <arg name="rig_pitch" default="0"/>
+  <arg name="rig_yaw" default="0"/>
+  <!-- points2 in this tf2 frame ("" = the left optical frame), waiting at most
+       transform_timeout seconds for the transform. -->
+  <arg name="target_frame" default=""/>
+  <arg name="transform_timeout" default=""/>
   <!-- Synchronisation of the disparity and point_cloud inputs (nodelet defaults if ""). -->
   <arg name="approximate_sync" default=""/>
   <arg name="queue_size" default=""/>
@@ -89,11 +113,15 @@
     <node pkg="nodelet" type="nodelet" name="rectify"
           args="load embedded_stereo/rectify $(arg manager)">
       <param name="mode" value="$(arg rectify_mode)"/>
+      <param if="$(eval rectify_mode == 'affine')" name="affine_file" value="$(arg affine_file)"/>
+      <param if="$(eval rectify_mode == 'affine')" name="monitor_period" value="$(arg monitor_period)"/>
       <param if="$(eval arg('max_image_pixels') != '')" name="max_image_pixels" value="$(arg max_image_pixels)"/>
     </node>
 
     <node pkg="nodelet" type="nodelet" name="disparity"
           args="load embedded_stereo/disparity $(arg manager)">
+      <remap if="$(eval rectify_mode == 'affine')" from="left/camera_info" to="left/camera_info_rect"/>
+      <remap if="$(eval rectify_mode == 'affine')" from="right/camera_info" to="right/camera_info_rect"/>
       <rosparam command="load" file="$(arg config)"/>
       <param if="$(eval arg('approximate_sync') != '')" name="approximate_sync" value="$(arg approximate_sync)"/>
       <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)"/>
@@ -141,10 +169,28 @@
 
     <node pkg="nodelet" type="nodelet" name="point_cloud"
           args="load embedded_stereo/point_cloud $(arg manager)">
+      <remap if="$(eval rectify_mode == 'affine')" from="left/camera_info" to="left/camera_info_rect"/>
+      <remap if="$(eval rectify_mode == 'affine')" from="right/camera_info" to="right/camera_info_rect"/>
+      <param if="$(eval arg('target_frame') != '')" name="target_frame" value="$(arg target_frame)"/>
+      <param if="$(eval arg('transform_timeout') != '')" name="transform_timeout" value="$(arg transform_timeout)"/>
       <param if="$(eval arg('approximate_sync') != '')" name="approximate_sync" value="$(arg approximate_sync)"/>
       <param if="$(eval arg('queue_size') != '')" name="queue_size" value="$(arg queue_size)"/>
       <param if="$(eval arg('depth_encoding') != '')" name="depth_encoding" value="$(arg depth_encoding)"/>
       <param if="$(eval arg('max_image_pixels') != '')" name="max_image_pixels" value="$(arg max_image_pixels)"/>
+    </node>
+
+    <node if="$(arg publish_rig)" pkg="nodelet" type="nodelet" name="stereo_rig"
+          args="load embedded_stereo/stereo_rig $(arg manager)">
+      <remap if="$(eval rectify_mode == 'affine')" from="left/camera_info" to="left/camera_info_rect"/>
+      <remap if="$(eval rectify_mode == 'affine')" from="right/camera_info" to="right/camera_info_rect"/>
+      <param name="base_frame" value="$(arg rig_frame)"/>
+      <param name="parent_frame" value="$(arg rig_parent_frame)"/>
+      <param name="x" value="$(arg rig_x)"/>
+      <param name="y" value="$(arg rig_y)"/>
+      <param name="z" value="$(arg rig_z)"/>
+      <param name="roll" value="$(arg rig_roll)"/>
+      <param name="pitch" value="$(arg rig_pitch)"/>
+      <param name="yaw" value="$(arg rig_yaw)"/>
     </node>
   </group>
 </launch>

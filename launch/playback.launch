@@ -25,6 +25,19 @@
   <arg name="manager" default="stereo_nodelet_manager"/>
   <arg name="config" default="$(find embedded_stereo)/config/default.yaml"/>
   <arg name="rectify_mode" default="calibrated"/>
+  <arg name="affine_file" default="$(find embedded_stereo)/config/affine_identity.yaml"/>
+  <arg name="monitor_period" default="0"/>
+  <arg name="publish_rig" default="true"/>
+  <arg name="rig_frame" default="stereo_rig"/>
+  <arg name="rig_parent_frame" default=""/>
+  <arg name="rig_x" default="0"/>
+  <arg name="rig_y" default="0"/>
+  <arg name="rig_z" default="0"/>
+  <arg name="rig_roll" default="0"/>
+  <arg name="rig_pitch" default="0"/>
+  <arg name="rig_yaw" default="0"/>
+  <arg name="target_frame" default=""/>
+  <arg name="transform_timeout" default=""/>
   <arg name="approximate_sync" default=""/>
   <arg name="queue_size" default=""/>
   <arg name="sync_tolerance" default=""/>
@@ -74,6 +87,19 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="rectify_mode" value="$(arg rectify_mode)"/>
+    <arg name="affine_file" value="$(arg affine_file)"/>
+    <arg name="monitor_period" value="$(arg monitor_period)"/>
+    <arg name="publish_rig" value="$(arg publish_rig)"/>
+    <arg name="rig_frame" value="$(arg rig_frame)"/>
+    <arg name="rig_parent_frame" value="$(arg rig_parent_frame)"/>
+    <arg name="rig_x" value="$(arg rig_x)"/>
+    <arg name="rig_y" value="$(arg rig_y)"/>
+    <arg name="rig_z" value="$(arg rig_z)"/>
+    <arg name="rig_roll" value="$(arg rig_roll)"/>
+    <arg name="rig_pitch" value="$(arg rig_pitch)"/>
+    <arg name="rig_yaw" value="$(arg rig_yaw)"/>
+    <arg name="target_frame" value="$(arg target_frame)"/>
+    <arg name="transform_timeout" value="$(arg transform_timeout)"/>
     <arg name="approximate_sync" value="$(arg approximate_sync)"/>
     <arg name="queue_size" value="$(arg queue_size)"/>
     <arg name="sync_tolerance" value="$(arg sync_tolerance)"/>

@@ -209,7 +209,8 @@ class FpgaEmulatorProcess : public ::testing::Test {
   }
   void TearDown() override {
     stop();
-    for (const std::string& p : {fpga::shmPath(name_), fpga::shmKickPath(name_), fpga::shmIrqPath(name_)})
+    for (const std::string& p : {fpga::shmPath(name_), fpga::shmKickPath(name_), fpga::shmIrqPath(name_),
+                                fpga::shmCameraIrqPath(name_)})
       std::remove(p.c_str());
   }
   std::string device() const { return "shm:" + name_; }

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "../support/test_data.h"
+#include "embedded_stereo/core/rectification/affine_correction.h"
 #include "embedded_stereo/ros/config_conversion.h"
 #include "embedded_stereo/tools/stereo_options.h"
 
@@ -31,6 +32,13 @@ TEST(ConfigFilesTest, EveryShippedYamlParsesAndValidates) {
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(sourceFile("config"))) {
     if (entry.path().extension() != ".yaml") continue;
+    if (entry.path().filename().string().rfind("affine_", 0) == 0) {  // affine corrections
+      AffineCorrection correction;
+      const Status read = readAffineCorrection(entry.path().string(), &correction);
+      EXPECT_TRUE(read.ok()) << entry.path() << ": " << read.message();
+      ++checked;
+      continue;
+    }
     StereoOptions options;
     const Status loaded = loadOptionsYamlFile(entry.path().string(), &options);
     ASSERT_TRUE(loaded.ok()) << loaded.message();

@@ -3,6 +3,7 @@
 #include "embedded_stereo/tools/stereo_match.h"
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -10,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "../support/test_data.h"
+#include "embedded_stereo/core/rectification/affine_rectifier.h"
 #include "embedded_stereo/tools/disparity_file.h"
 #include "tool_test_support.h"
 
@@ -258,6 +260,78 @@ TEST_F(StereoMatchTest, TheFpgaBackendOnTheDeviceModelWritesTheCpusOutput) {
     run = stereoMatch(bad);
     EXPECT_EQ(run.exit_code, kExitBadUsage) << bad.back() << ": " << run.err;
   }
+}
+
+// --affine FILE.yaml: the right image goes through AffineRectifier before matching, so the
+// output equals matching the pair whose right image was corrected by hand, bit for bit.
+TEST_F(StereoMatchTest, AffineCorrectsTheRightImageAsAffineRectifierDoesByHand) {
+  AffineCorrection correction;
+  correction.roll_degrees = 1.0;
+  correction.ty = 1.5;
+  correction.tx = -2.0;
+  const std::string yaml = folder_.file("affine.yaml");
+  ASSERT_TRUE(writeAffineCorrection(yaml, correction).ok());
+  const cv::Mat right = cv::imread(right_, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(right.type(), CV_8UC1);
+  AffineRectifier rectifier;
+  ASSERT_TRUE(rectifier.configure(correction, right.size()).ok());
+  cv::Mat corrected;
+  ASSERT_TRUE(rectifier.apply(right, &corrected).ok());
+  const std::string corrected_right = folder_.file("right_corrected.png");
+  ASSERT_TRUE(cv::imwrite(corrected_right, corrected));
+
+  const std::vector<std::string> common = {"--left", left_, "--disparity-range", "24"};
+  const auto run = [&](const std::vector<std::string>& extra, const std::string& output) {
+    std::vector<std::string> arguments = common;
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    arguments.insert(arguments.end(), {"--output", output});
+    const ToolRun r = stereoMatch(arguments);
+    EXPECT_EQ(r.exit_code, kExitOk) << r.err;
+    cv::Mat d;
+    EXPECT_TRUE(readDisparityFile(output, &d).ok());
+    return d;
+  };
+  const cv::Mat with_flag = run({"--right", right_, "--affine", yaml}, folder_.file("flag.pfm"));
+  const cv::Mat by_hand = run({"--right", corrected_right}, folder_.file("hand.pfm"));
+  const cv::Mat without = run({"--right", right_}, folder_.file("none.pfm"));
+  ASSERT_EQ(with_flag.size(), by_hand.size());
+  ASSERT_EQ(with_flag.type(), CV_32FC1);
+  int different_from_hand = 0, different_from_none = 0;
+  for (int y = 0; y < with_flag.rows; ++y) {
+    for (int x = 0; x < with_flag.cols; ++x) {
+      const float a = with_flag.at<float>(y, x), b = by_hand.at<float>(y, x), c = without.at<float>(y, x);
+      different_from_hand += std::memcmp(&a, &b, sizeof(float)) != 0;
+      different_from_none += std::memcmp(&a, &c, sizeof(float)) != 0;
+    }
+  }
+  EXPECT_EQ(different_from_hand, 0);
+  EXPECT_GT(different_from_none, with_flag.total() / 4) << "the correction must change the result";
+  // The shipped identity file changes nothing.
+  const cv::Mat identity = run({"--right", right_, "--affine", testing_support::sourceDir() + "/config/affine_identity.yaml"},
+                               folder_.file("identity.pfm"));
+  int different_from_identity = 0;
+  for (int y = 0; y < identity.rows; ++y) {
+    different_from_identity += std::memcmp(identity.ptr(y), without.ptr(y), identity.cols * sizeof(float)) != 0;
+  }
+  EXPECT_EQ(different_from_identity, 0);
+}
+
+TEST_F(StereoMatchTest, BadAffineFilesAreRefusedWithExit2) {
+  const std::string unknown_key = folder_.file("unknown.yaml");
+  std::ofstream(unknown_key) << "roll: 1\n";
+  const std::string too_far = folder_.file("too_far.yaml");
+  std::ofstream(too_far) << "tx: 40\n";  // beyond a quarter of the 141-pixel width
+  const struct {
+    std::string file, expected;
+  } cases[] = {{folder_.file("missing.yaml"), "missing.yaml"}, {unknown_key, "'roll'"}, {too_far, "tx"}};
+  for (const auto& k : cases) {
+    const ToolRun run = stereoMatch({"--left", left_, "--right", right_, "--affine", k.file});
+    EXPECT_EQ(run.exit_code, kExitBadUsage) << k.file;
+    EXPECT_NE(run.err.find("--affine"), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find(k.expected), std::string::npos) << run.err;
+  }
+  const ToolRun help = stereoMatch({"--help"});
+  EXPECT_NE(help.out.find("--affine FILE.yaml"), std::string::npos);
 }
 
 }  // namespace

@@ -48,6 +48,9 @@ class StereoSource {
   // What the source reads, for messages: "v4l2 /dev/video0 + /dev/video1".
   virtual std::string describe() const = 0;
   virtual StereoSourceStatistics statistics() const = 0;
+  // True once a source with an end (files without loop) has delivered its last pair; grab()
+  // then fails until the next open(). Live sources never finish.
+  virtual bool finished() const { return false; }
 };
 
 }  // namespace embedded_stereo

@@ -18,9 +18,9 @@ Status FaultInjection::add(const std::string& spec) {
   const std::string kind = spec.substr(0, colon);
   int* target = kind == "hang" ? &hang_every : kind == "checksum" ? &checksum_every
               : kind == "bitflip" ? &bitflip_every : kind == "exit" ? &exit_every
-              : kind == "slow" ? &slow_ms : nullptr;
+              : kind == "slow" ? &slow_ms : kind == "camera-stop" ? &camera_stop_after : nullptr;
   if (!target || colon == std::string::npos) {
-    return Status::Error("fault '" + spec + "': use hang:N, checksum:N, bitflip:N, exit:N, slow:MS or identity");
+    return Status::Error("fault '" + spec + "': use hang:N, checksum:N, bitflip:N, exit:N, slow:MS, camera-stop:N or identity");
   }
   char* end = nullptr;
   const long n = std::strtol(spec.c_str() + colon + 1, &end, 10);
@@ -32,11 +32,11 @@ Status FaultInjection::add(const std::string& spec) {
 }
 
 bool FaultInjection::any() const {
-  return hang_every || checksum_every || bitflip_every || exit_every || slow_ms || wrong_identity;
+  return hang_every || checksum_every || bitflip_every || exit_every || slow_ms || camera_stop_after || wrong_identity;
 }
 
 DeviceEmulator::DeviceEmulator(DeviceMemory memory, FaultInjection faults)
-    : memory_(memory), faults_(faults) {}
+    : memory_(memory), faults_(faults), camera_(memory, faults.camera_stop_after) {}
 
 void DeviceEmulator::powerUp() {
   for (uint32_t i = 0; i < kRegisterWords; ++i) memory_.write(i, 0);
@@ -46,13 +46,15 @@ void DeviceEmulator::powerUp() {
                 (limits::kPrefilterNone ? bits::CAPABILITIES_PREFILTER_NONE : 0) |
                     (limits::kPrefilterXSobel ? bits::CAPABILITIES_PREFILTER_XSOBEL : 0) |
                     bits::CAPABILITIES_RIGHT_VIEW | bits::CAPABILITIES_SECOND_BEST |
-                    bits::CAPABILITIES_NEIGHBOUR_COSTS);
+                    bits::CAPABILITIES_NEIGHBOUR_COSTS |
+                    (camera_.present() ? bits::CAPABILITIES_CAMERA_LEFT | bits::CAPABILITIES_CAMERA_RIGHT : 0));
   memory_.write(reg::LIMIT_MAX_WIDTH, limits::kMaxWidth);
   memory_.write(reg::LIMIT_MAX_RANGE, limits::kMaxRange);
   uint16_t windows = 0;
   for (int w = limits::kMinWindow; w <= limits::kMaxWindow; w += 2) windows |= 1u << (w / 2);
   memory_.write(reg::LIMIT_WINDOWS, windows);
   memory_.write(reg::LIMIT_PARALLEL, limits::kParallelDisparities);
+  camera_.powerUp();
   hung_ = false;
   deviceBarrier();
 }
@@ -87,7 +89,14 @@ DeviceEmulator::Outcome DeviceEmulator::onControl() {
   // The command bits are taken; IRQ_ENABLE stays as written.
   memory_.write(reg::CONTROL, control & bits::CONTROL_IRQ_ENABLE);
   if ((control & bits::CONTROL_START) && !(status & bits::STATUS_BUSY)) run(&outcome);
+  if (camera_.onControl()) ++outcome.camera_interrupts;
   deviceBarrier();
+  return outcome;
+}
+
+DeviceEmulator::Outcome DeviceEmulator::advanceTo(uint64_t cycles) {
+  Outcome outcome;
+  outcome.camera_interrupts = camera_.advanceTo(cycles);
   return outcome;
 }
 
@@ -104,7 +113,13 @@ void DeviceEmulator::run(Outcome* outcome) {
     return;
   }
   const BandRegisters band = BandRegisters::read(memory_);
-  const uint16_t code = checkBand(band);
+  uint16_t code = checkBand(band);
+  // The camera interfaces own their frame buffers while CAMERA_BUFFERS > 0.
+  if (code == error::NONE && (camera_.overlapsFrameBuffers(band.left_base, band.inputWords()) ||
+                              camera_.overlapsFrameBuffers(band.right_base, band.inputWords()) ||
+                              camera_.overlapsFrameBuffers(band.result_base, band.resultWords()))) {
+    code = error::BAD_MEMORY;
+  }
   uint16_t status = 0;
   if (code != error::NONE) {
     status = bits::STATUS_ERROR | static_cast<uint16_t>(code << bits::STATUS_ERROR_CODE_SHIFT);

@@ -38,7 +38,7 @@ class MmapLink : public DeviceLink {
   ~MmapLink() override {
     if (registers_ != MAP_FAILED) ::munmap(registers_, kRegisterBytes);
     if (sram_ != MAP_FAILED) ::munmap(sram_, kSramBytes);
-    for (int fd : {memory_fd_, irq_fd_, kick_fd_}) {
+    for (int fd : {memory_fd_, irq_fd_, kick_fd_, camera_irq_fd_}) {
       if (fd >= 0) ::close(fd);
     }
   }
@@ -104,6 +104,8 @@ class MmapLink : public DeviceLink {
     }
     link->irq_fd_ = ::open(shmIrqPath(name).c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (link->irq_fd_ < 0) return Status::Error("cannot open " + shmIrqPath(name) + ": " + errnoText());
+    // An emulator of before the camera interfaces has no camera FIFO: CAMERA_STATUS is polled.
+    link->camera_irq_fd_ = ::open(shmCameraIrqPath(name).c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     *out = std::move(link);
     return Status::Ok();
   }
@@ -120,24 +122,44 @@ class MmapLink : public DeviceLink {
   }
 
   WaitResult waitInterrupt(double timeout_s) override {
+    return wait(irq_fd_, irq_reenable_, reg::STATUS, bits::STATUS_DONE | bits::STATUS_ERROR, timeout_s);
+  }
+
+  void drainInterrupts() override { drain(irq_fd_, irq_reenable_); }
+
+  WaitResult waitCameraInterrupt(double timeout_s) override {
+    return wait(camera_irq_fd_, false, reg::CAMERA_STATUS,
+                bits::CAMERA_STATUS_READY_0 | bits::CAMERA_STATUS_READY_1 | bits::CAMERA_STATUS_ERROR, timeout_s);
+  }
+
+  void drainCameraInterrupts() override { drain(camera_irq_fd_, false); }
+
+  std::string name() const override { return name_; }
+
+ private:
+  MmapLink() = default;
+
+  // Waits on interrupt file `fd` (UIO: re-enabled after each), or without one polls register
+  // `status` for `mask`.
+  WaitResult wait(int fd, bool reenable_after, uint32_t status, uint16_t mask, double timeout_s) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    if (irq_fd_ < 0) {  // no interrupt line: poll STATUS
+    if (fd < 0) {  // no interrupt line: poll the status register
       while (std::chrono::steady_clock::now() < deadline) {
-        if (memory().read(reg::STATUS) & (bits::STATUS_DONE | bits::STATUS_ERROR)) return WaitResult::kInterrupt;
+        if (memory().read(status) & mask) return WaitResult::kInterrupt;
         std::this_thread::sleep_for(std::chrono::microseconds(100));
       }
       return WaitResult::kTimeout;
     }
     while (true) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-      struct pollfd p = {irq_fd_, POLLIN, 0};
+      struct pollfd p = {fd, POLLIN, 0};
       const int n = ::poll(&p, 1, static_cast<int>(std::max<long>(left.count(), 0)));
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) return WaitResult::kTimeout;
       if (p.revents & POLLIN) {
         uint32_t counts[16];
-        if (::read(irq_fd_, counts, sizeof(counts)) > 0) {
-          if (irq_reenable_) reenable();
+        if (::read(fd, counts, sizeof(counts)) > 0) {
+          if (reenable_after) reenable();
           deviceBarrier();
           return WaitResult::kInterrupt;
         }
@@ -146,18 +168,13 @@ class MmapLink : public DeviceLink {
     }
   }
 
-  void drainInterrupts() override {
-    if (irq_fd_ < 0) return;
+  void drain(int fd, bool reenable_after) {
+    if (fd < 0) return;
     uint32_t counts[16];
-    while (::read(irq_fd_, counts, sizeof(counts)) > 0) {
+    while (::read(fd, counts, sizeof(counts)) > 0) {
     }
-    if (irq_reenable_) reenable();
+    if (reenable_after) reenable();
   }
-
-  std::string name() const override { return name_; }
-
- private:
-  MmapLink() = default;
   void reenable() {
     const uint32_t one = 1;  // UIO: writing 1 unmasks the interrupt
     if (::write(irq_fd_, &one, sizeof(one)) < 0) {
@@ -166,19 +183,25 @@ class MmapLink : public DeviceLink {
   }
 
   std::string name_;
-  int memory_fd_ = -1, irq_fd_ = -1, kick_fd_ = -1;
+  int memory_fd_ = -1, irq_fd_ = -1, kick_fd_ = -1, camera_irq_fd_ = -1;
   bool irq_reenable_ = false;
   void* registers_ = MAP_FAILED;
   void* sram_ = MAP_FAILED;
 };
 
-// The emulator's device in this process: CONTROL writes run it at once.
+// The emulator's device in this process: CONTROL writes run it at once; its clock runs
+// virtually, advanced while the host waits for the camera interrupt.
 class ModelLink : public DeviceLink {
  public:
   explicit ModelLink(const FaultInjection& faults)
       : registers_(kRegisterWords), sram_(kSramWords),
-        emulator_({registers_.data(), sram_.data()}, faults) {
+        emulator_({registers_.data(), sram_.data()}, faults) {}
+
+  Status powerUp(const CameraFeedSettings& cameras) {
+    const Status s = emulator_.attachCameras(cameras);
+    if (!s.ok()) return s;
     emulator_.powerUp();
+    return Status::Ok();
   }
 
   DeviceMemory memory() override { return {registers_.data(), sram_.data()}; }
@@ -188,8 +211,26 @@ class ModelLink : public DeviceLink {
     const DeviceEmulator::Outcome outcome = emulator_.onControl();
     if (outcome.exit) gone_ = true;
     if (outcome.interrupt) ++pending_;
+    camera_pending_ += outcome.camera_interrupts;
     return true;
   }
+
+  // Virtual time: the clock jumps to the next thing the cameras do, up to the timeout.
+  WaitResult waitCameraInterrupt(double timeout_s) override {
+    if (gone_) return WaitResult::kGone;
+    const uint64_t deadline =
+        emulator_.now() + static_cast<uint64_t>(std::max(timeout_s, 0.0) * timing::kLogicClockHz);
+    while (camera_pending_ == 0) {
+      const uint64_t next = std::min(emulator_.nextEvent(), deadline);
+      camera_pending_ += emulator_.advanceTo(next).camera_interrupts;
+      if (next >= deadline) break;
+    }
+    if (camera_pending_ == 0) return WaitResult::kTimeout;
+    camera_pending_ = 0;
+    return WaitResult::kInterrupt;
+  }
+
+  void drainCameraInterrupts() override { camera_pending_ = 0; }
 
   WaitResult waitInterrupt(double timeout_s) override {
     if (pending_ > 0) {
@@ -207,7 +248,7 @@ class ModelLink : public DeviceLink {
  private:
   std::vector<uint16_t> registers_, sram_;
   DeviceEmulator emulator_;
-  int pending_ = 0;
+  int pending_ = 0, camera_pending_ = 0;
   bool gone_ = false;
 };
 
@@ -216,13 +257,14 @@ class ModelLink : public DeviceLink {
 std::string shmPath(const std::string& name) { return "/dev/shm/" + name; }
 std::string shmKickPath(const std::string& name) { return "/dev/shm/" + name + ".kick"; }
 std::string shmIrqPath(const std::string& name) { return "/dev/shm/" + name + ".irq"; }
+std::string shmCameraIrqPath(const std::string& name) { return "/dev/shm/" + name + ".camera_irq"; }
 
-// The faults of "model:FAULT,..." (none for "model").
-static Status parseModelFaults(const std::string& device, FaultInjection* faults) {
+// The faults and camera settings of "model:SPEC,..." (none for "model").
+static Status parseModelSpecs(const std::string& device, FaultInjection* faults, CameraFeedSettings* cameras) {
   std::stringstream specs(device.size() > 6 ? device.substr(6) : "");
   std::string spec;
   while (std::getline(specs, spec, ',')) {
-    const Status s = faults->add(spec);
+    const Status s = CameraFeedSettings::isCameraSpec(spec) ? cameras->add(spec) : faults->add(spec);
     if (!s.ok()) return s;
   }
   return Status::Ok();
@@ -238,7 +280,8 @@ Status checkDeviceName(const std::string& device) {
                : Status::Error("device '" + device + "': NAME must not hold '/'");
   }
   FaultInjection faults;
-  if (isModel(device)) return parseModelFaults(device, &faults);
+  CameraFeedSettings cameras;
+  if (isModel(device)) return parseModelSpecs(device, &faults, &cameras);
   return Status::Error("device '" + device + "': use uio:/dev/uioN, shm:NAME or model");
 }
 
@@ -248,8 +291,12 @@ Status openDeviceLink(const std::string& device, std::unique_ptr<DeviceLink>* li
   if (device.rfind("uio:", 0) == 0) return MmapLink::openUio(device.substr(4), link);
   if (device.rfind("shm:", 0) == 0) return MmapLink::openShm(device.substr(4), link);
   FaultInjection faults;
-  parseModelFaults(device, &faults);
-  link->reset(new ModelLink(faults));
+  CameraFeedSettings cameras;
+  parseModelSpecs(device, &faults, &cameras);
+  std::unique_ptr<ModelLink> model(new ModelLink(faults));
+  const Status s = model->powerUp(cameras);
+  if (!s.ok()) return Status::Error("device " + device + ": " + s.message());
+  *link = std::move(model);
   return Status::Ok();
 }
 

@@ -4,9 +4,12 @@
 //   shm:NAME       the same mmap code on the shared-memory file /dev/shm/NAME that the
 //                  fpga_emulator process serves (registers at offset 0, SRAM after them);
 //                  it learns of CONTROL writes from a doorbell FIFO and answers with the
-//                  interrupt on another (/dev/shm/NAME.kick, /dev/shm/NAME.irq);
-//   model[:FAULT,...]  the emulator's device in this process (fast unit tests), with faults
-//                  as fpga_emulator's --inject takes them.
+//                  interrupt on another (/dev/shm/NAME.kick, /dev/shm/NAME.irq), the camera
+//                  interrupt on a third (/dev/shm/NAME.camera_irq);
+//   model[:SPEC,...]  the emulator's device in this process (fast unit tests), with faults
+//                  as fpga_emulator's --inject takes them and its cameras set up as its
+//                  --camera-* options do ("camera-rate:HZ", camera_feed.h). Its clock runs
+//                  virtually: waiting for the camera interrupt advances it to the next pair.
 // The driver code above the link is the same for all three.
 #pragma once
 
@@ -37,6 +40,10 @@ class DeviceLink {
   virtual WaitResult waitInterrupt(double timeout_s) = 0;
   // Drops interrupts already signalled (left by a run that ended after its timeout).
   virtual void drainInterrupts() = 0;
+  // The same for the camera interfaces' interrupt (a pair complete, capture failed). A board
+  // without a second interrupt line (uio:) polls CAMERA_STATUS instead.
+  virtual WaitResult waitCameraInterrupt(double timeout_s) = 0;
+  virtual void drainCameraInterrupts() = 0;
   // "uio:/dev/uio0", "shm:stereo", "model".
   virtual std::string name() const = 0;
 };
@@ -53,6 +60,7 @@ Status openDeviceLink(const std::string& device, std::unique_ptr<DeviceLink>* li
 std::string shmPath(const std::string& name);
 std::string shmKickPath(const std::string& name);
 std::string shmIrqPath(const std::string& name);
+std::string shmCameraIrqPath(const std::string& name);
 // Bytes of the shared-memory file: the register region, then the SRAM.
 constexpr size_t kRegisterBytes = kRegisterWords * sizeof(uint16_t);
 constexpr size_t kSramBytes = kSramWords * sizeof(uint16_t);

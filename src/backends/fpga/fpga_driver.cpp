@@ -10,6 +10,7 @@
 #include "embedded_stereo/core/disparity.h"
 #include "embedded_stereo/core/row_dispatch.h"
 #include "embedded_stereo/core/subpixel.h"
+#include "pixel_words.h"
 #include "timing_model.h"
 
 namespace embedded_stereo {
@@ -25,18 +26,6 @@ bool waitFor(Predicate done, double timeout_s) {
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   return true;
-}
-
-// Packs an 8-bit image row into words of two pixels (the even column in the low byte): on a
-// little-endian host, the row's bytes as they are.
-void packRow(const uint8_t* pixels, int width, uint16_t* words) {
-  const int pairs = width / 2;
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-  std::memcpy(words, pixels, static_cast<size_t>(pairs) * 2);
-#else
-  for (int i = 0; i < pairs; ++i) words[i] = static_cast<uint16_t>(pixels[2 * i] | (pixels[2 * i + 1] << 8));
-#endif
-  if (width % 2) words[pairs] = pixels[width - 1];
 }
 
 // A disparity index field (1 + index, 0 none) -> disparity * scale, or invalid.
@@ -144,17 +133,22 @@ int resultWordsFor(const MatcherOptions& options) {
   return options.subpixel == Subpixel::kOff ? result::kWordsWithoutNeighbourCosts : result::kWordsPerPixel;
 }
 
-std::vector<Band> planBands(int width, int height, const MatcherOptions& o) {
-  return planBands(width, height, o.window_size, o.prefilter == Prefilter::kSobelX, resultWordsFor(o));
+std::vector<Band> planBands(int width, int height, const MatcherOptions& o, uint32_t sram_words) {
+  return planBands(width, height, o.window_size, o.prefilter == Prefilter::kSobelX, resultWordsFor(o), sram_words);
 }
 
-std::vector<Band> planBands(int width, int height, int window, bool prefilter, int result_words) {
+uint32_t coreSramWords(const DeviceMemory& m) {
+  if (m.read(reg::CAMERA_BUFFERS) == 0) return kSramWords;
+  return std::min(kSramWords, m.read32(reg::CAMERA_BASE_LO));
+}
+
+std::vector<Band> planBands(int width, int height, int window, bool prefilter, int result_words, uint32_t sram_words) {
   const int r = window / 2, context = r + (prefilter ? 1 : 0);
   const int first = r, rows = height - 2 * r;  // output rows r .. height-1-r
   if (rows < 1 || width < 1) return {};
   const int64_t stride = (width + 1) / 2;
   const int64_t per_output_row = 2 * stride + static_cast<int64_t>(width) * result_words;
-  const int64_t most = (static_cast<int64_t>(kSramWords) - 2 * stride * 2 * context) / per_output_row;
+  const int64_t most = (static_cast<int64_t>(sram_words) - 2 * stride * 2 * context) / per_output_row;
   if (most < 1) return {};
   const int count = static_cast<int>((rows + most - 1) / most);
   const int size = (rows + count - 1) / count;
@@ -222,7 +216,14 @@ DeviceFault FpgaDriver::match(const cv::Mat& left, const cv::Mat& right, const M
     *reason = "no device open";
     return DeviceFault::kGone;
   }
-  const std::vector<Band> bands = planBands(left.cols, left.rows, options);
+  const uint32_t sram_words = coreSramWords(link_->memory());
+  const std::vector<Band> bands = planBands(left.cols, left.rows, options, sram_words);
+  if (bands.empty() || bands.size() > static_cast<size_t>(kMaxBands)) {
+    *reason = "the " + std::to_string(sram_words) + " SRAM words below the camera frame buffers hold " +
+              (bands.empty() ? std::string("no band") : "more than " + std::to_string(kMaxBands) + " bands") +
+              " of this frame";
+    return DeviceFault::kDeviceError;
+  }
   const int H = left.rows, r = options.window_size / 2;
   evidence->create(H, left.cols);
   // Rows no window fits: invalid, as the CPU leaves them.

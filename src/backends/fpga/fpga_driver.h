@@ -27,12 +27,18 @@ struct Band {
 // Bands, of equal size but the last, covering the rows whose window lies inside a
 // width x height image, each small enough that both inputs and its results fit the SRAM;
 // the inputs overlap by the window (and the prefilter's row above and below), the results
-// `result_words` words a pixel. Empty if the image has no such row.
-std::vector<Band> planBands(int width, int height, int window, bool prefilter, int result_words);
+// `result_words` words a pixel, all within SRAM words [0, sram_words) (the camera interfaces'
+// frame buffers above CAMERA_BASE are not the core's while CAMERA_BUFFERS > 0). Empty if the
+// image has no such row or no band fits.
+std::vector<Band> planBands(int width, int height, int window, bool prefilter, int result_words,
+                            uint32_t sram_words = kSramWords);
 // RESULT_WORDS for `options`: the neighbour costs only for subpixel refinement.
 int resultWordsFor(const MatcherOptions& options);
 // The bands of a frame matched with `options`.
-std::vector<Band> planBands(int width, int height, const MatcherOptions& options);
+std::vector<Band> planBands(int width, int height, const MatcherOptions& options, uint32_t sram_words = kSramWords);
+// The SRAM words [0, n) the core may use now: below the camera interfaces' frame buffers
+// while they have any (CAMERA_BUFFERS > 0), else all of it.
+uint32_t coreSramWords(const DeviceMemory& memory);
 // Most bands a frame may have (the band index's bits in FRAME_ID).
 constexpr int kMaxBands = 1 << 6;
 

@@ -1,11 +1,16 @@
 // fpga_emulator: serves the FPGA device on a shared-memory file, as a board would on its
 // bus: the register region and the SRAM in /dev/shm/NAME, mapped by the same driver code
 // (device shm:NAME); CONTROL writes are announced on /dev/shm/NAME.kick and the interrupt
-// answers on /dev/shm/NAME.irq. Runs until SIGINT or SIGTERM (then removes the files), or
-// until an injected exit fault ends it as a vanishing device would (leaving them).
+// answers on /dev/shm/NAME.irq, the camera interfaces' interrupt on /dev/shm/NAME.camera_irq.
+// The device clock is the wall clock since start (50 MHz cycles): the cameras deliver their
+// pairs on it. Runs until SIGINT or SIGTERM (then removes the files), or until an injected
+// exit fault ends it as a vanishing device would (leaving them).
 //
-//   fpga_emulator --device shm:NAME [--core model] [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|identity]...
+//   fpga_emulator --device shm:NAME [--core model] [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|camera-stop:N|identity]...
+//                 [--camera-left GLOB --camera-right GLOB] [--camera-rate HZ] [--camera-skew-us US] [--no-cameras]
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <iostream>
@@ -32,9 +37,14 @@ void onSignal(int) { g_stop = 1; }
 int usage(const std::string& problem) {
   std::cerr << "fpga_emulator: " << problem << "\n"
             << "usage: fpga_emulator --device shm:NAME [--core model]\n"
-               "                     [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|identity]...\n"
+               "                     [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|camera-stop:N|identity]...\n"
+               "                     [--camera-left GLOB --camera-right GLOB] [--camera-rate HZ]\n"
+               "                     [--camera-skew-us US] [--no-cameras]\n"
                "Serves the FPGA stereo device on /dev/shm/NAME for the driver's shm:NAME link.\n"
-               "Faults (repeatable) act on every N-th frame; exit ends the process mid-frame.\n";
+               "Faults (repeatable) act on every N-th frame; exit ends the process mid-frame;\n"
+               "camera-stop:N silences the cameras after N frames. The cameras deliver grey image\n"
+               "files (sorted, looped) or, without files, a moving test pattern, at HZ (30) with\n"
+               "the right camera US microseconds after the left (0); --no-cameras: none wired.\n";
   return 2;
 }
 
@@ -49,12 +59,17 @@ int fail(const std::string& what) {
 int main(int argc, char** argv) {
   std::string name;
   FaultInjection faults;
+  CameraFeedSettings cameras;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("__", 0) == 0) continue;  // roslaunch's __name:=, __log:=
     if (arg == "-h" || arg == "--help") {
       usage("serves the FPGA device");
       return 0;
+    }
+    if (arg == "--no-cameras") {
+      cameras.present = false;
+      continue;
     }
     if (i + 1 >= argc) return usage("'" + arg + "' needs a value");
     const std::string value = argv[++i];
@@ -68,13 +83,26 @@ int main(int argc, char** argv) {
     } else if (arg == "--inject") {
       const Status s = faults.add(value);
       if (!s.ok()) return usage(s.message());
+    } else if (arg == "--camera-left" || arg == "--camera-right" || arg == "--camera-rate" ||
+               arg == "--camera-skew-us") {
+      const Status s = cameras.add(arg.substr(2) + ":" + value);
+      if (!s.ok()) return usage(s.message());
     } else {
       return usage("unknown argument '" + arg + "'");
     }
   }
   if (name.empty()) return usage("--device shm:NAME is required");
+  if (const Status s = cameras.check(); !s.ok()) return usage(s.message());
 
-  const std::string memory_path = shmPath(name), kick_path = shmKickPath(name), irq_path = shmIrqPath(name);
+  const std::string memory_path = shmPath(name), kick_path = shmKickPath(name), irq_path = shmIrqPath(name),
+                    camera_irq_path = shmCameraIrqPath(name);
+  {  // the cameras' files are read before anything is made
+    CameraFeed probe;
+    if (const Status s = probe.load(cameras); !s.ok()) {
+      std::cerr << "fpga_emulator: " << s.message() << "\n";
+      return 1;
+    }
+  }
   const int fd = ::open(memory_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
   if (fd < 0) return fail("cannot create " + memory_path);
   if (::ftruncate(fd, kRegisterBytes + kSramBytes) != 0) return fail("cannot size " + memory_path);
@@ -82,7 +110,7 @@ int main(int argc, char** argv) {
   void* sram = ::mmap(nullptr, kSramBytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd, kRegisterBytes);
   if (registers == MAP_FAILED || sram == MAP_FAILED) return fail("cannot map " + memory_path);
   // Fresh FIFOs: a driver still holding those of an earlier emulator sees them die.
-  for (const std::string& fifo : {kick_path, irq_path}) {
+  for (const std::string& fifo : {kick_path, irq_path, camera_irq_path}) {
     ::unlink(fifo.c_str());
     if (::mkfifo(fifo.c_str(), 0600) != 0) return fail("cannot make " + fifo);
   }
@@ -90,10 +118,29 @@ int main(int argc, char** argv) {
   // is open, and interrupts never fail for want of a reader.
   const int kick_fd = ::open(kick_path.c_str(), O_RDWR | O_CLOEXEC);
   const int irq_fd = ::open(irq_path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
-  if (kick_fd < 0 || irq_fd < 0) return fail("cannot open the FIFOs");
+  const int camera_irq_fd = ::open(camera_irq_path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+  if (kick_fd < 0 || irq_fd < 0 || camera_irq_fd < 0) return fail("cannot open the FIFOs");
 
   DeviceEmulator device({static_cast<volatile uint16_t*>(registers), static_cast<uint16_t*>(sram)}, faults);
+  if (const Status s = device.attachCameras(cameras); !s.ok()) {
+    std::cerr << "fpga_emulator: " << s.message() << "\n";
+    return 1;
+  }
   device.powerUp();
+  // The device clock: 50 MHz cycles of the wall clock since power-up.
+  const auto powered = std::chrono::steady_clock::now();
+  auto clock = [&] {
+    return static_cast<uint64_t>(std::chrono::duration<double>(std::chrono::steady_clock::now() - powered).count() *
+                                 timing::kLogicClockHz);
+  };
+  uint32_t camera_interrupts = 0;
+  auto raiseCamera = [&](int count) {
+    for (int k = 0; k < count; ++k) {
+      ++camera_interrupts;
+      if (::write(camera_irq_fd, &camera_interrupts, sizeof(camera_interrupts)) < 0 && errno != EAGAIN) return false;
+    }
+    return true;
+  };
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   std::cout << "fpga_emulator: serving shm:" << name << " (" << memory_path << ")"
@@ -101,12 +148,20 @@ int main(int argc, char** argv) {
 
   uint32_t interrupts = 0;
   while (!g_stop) {
+    // Sleep until a kick, the cameras' next event (to the next millisecond) or 200 ms.
+    const uint64_t next = device.nextEvent(), now = clock();
+    const int wait_ms = next <= now ? 0
+                        : static_cast<int>(std::min<uint64_t>(200, (next - now) / (timing::kLogicClockHz / 1000) + 1));
     struct pollfd p = {kick_fd, POLLIN, 0};
-    const int n = ::poll(&p, 1, 200);
+    const int n = ::poll(&p, 1, wait_ms);
+    if (!raiseCamera(device.advanceTo(clock()).camera_interrupts)) return fail("camera interrupt");
     if (n <= 0) continue;  // timeout or a signal: check g_stop
     char kicks[256];
     if (::read(kick_fd, kicks, sizeof(kicks)) <= 0) continue;
+    // Commands act at the device time they are taken (LATCH_CLOCK latches it).
+    if (!raiseCamera(device.advanceTo(clock()).camera_interrupts)) return fail("camera interrupt");
     const DeviceEmulator::Outcome outcome = device.onControl();
+    if (!raiseCamera(outcome.camera_interrupts)) return fail("camera interrupt");
     if (outcome.exit) {
       std::cout << "fpga_emulator: injected exit fault: ending mid-frame" << std::endl;
       ::_exit(3);
@@ -116,7 +171,7 @@ int main(int argc, char** argv) {
       if (::write(irq_fd, &interrupts, sizeof(interrupts)) < 0 && errno != EAGAIN) return fail("interrupt");
     }
   }
-  for (const std::string& path : {memory_path, kick_path, irq_path}) ::unlink(path.c_str());
+  for (const std::string& path : {memory_path, kick_path, irq_path, camera_irq_path}) ::unlink(path.c_str());
   std::cout << "fpga_emulator: stopped" << std::endl;
   return 0;
 }

@@ -1,6 +1,10 @@
 // embedded_stereo/point_cloud: disparity + left/image_rect_color + left|right/camera_info ->
-// points2 (organized PointCloud2 x, y, z, rgb) and depth (REP 118).
+// points2 (organized PointCloud2 x, y, z, rgb) and depth (REP 118). With `target_frame`,
+// points2 is transformed into that frame by tf2 (depth stays in the camera frame, as REP 118
+// says); a cloud whose transform is not there yet waits at most `transform_timeout` seconds
+// in a short queue served by a timer, so the callback never blocks on tf.
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -15,6 +19,9 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <stereo_msgs/DisparityImage.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <tf2_sensor_msgs/tf2_sensor_msgs.h>
 
 #include "embedded_stereo/ros/depth_conversion.h"
 #include "embedded_stereo/ros/disparity_image_conversion.h"
@@ -43,6 +50,9 @@ class PointCloudNodelet : public nodelet::Nodelet {
   void inputCb(const DisparityImageConstPtr& disparity, const ImageConstPtr& colour,
                const CameraInfoConstPtr& left_info, const CameraInfoConstPtr& right_info);
   void reject(const std::string& reason);
+  // Publishes `points` in target_frame_ if its transform is there; false if not (yet).
+  bool publishTransformed(const sensor_msgs::PointCloud2ConstPtr& points, std::string* error);
+  void pendingCb(const ros::WallTimerEvent&);
 
   std::unique_ptr<image_transport::ImageTransport> it_;
   message_filters::Subscriber<DisparityImage> disparity_sub_;
@@ -54,6 +64,20 @@ class PointCloudNodelet : public nodelet::Nodelet {
   DepthEncoding depth_encoding_ = DepthEncoding::kMetres32F;
   int64_t max_image_pixels_ = kDefaultMaxImagePixels;
   NodeletDiagnostics diagnostics_;
+
+  // target_frame: tf2 and the clouds waiting for their transform.
+  std::string target_frame_;
+  double transform_timeout_ = 0.1;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  struct PendingCloud {
+    sensor_msgs::PointCloud2ConstPtr points;
+    ros::WallTime deadline;
+  };
+  static constexpr size_t kMaxPendingClouds = 8;
+  std::mutex pending_mutex_;
+  std::deque<PendingCloud> pending_;
+  ros::WallTimer pending_timer_;
 };
 
 void PointCloudNodelet::onInit() {
@@ -78,6 +102,17 @@ void PointCloudNodelet::onInit() {
   std::string error;
   max_image_pixels_ = readMaxImagePixels(private_nh, &error);
   if (!error.empty()) NODELET_ERROR("%s", error.c_str());
+  private_nh.param("target_frame", target_frame_, std::string());
+  private_nh.param("transform_timeout", transform_timeout_, 0.1);
+  if (!(transform_timeout_ >= 0.0 && transform_timeout_ <= 10.0)) {
+    NODELET_ERROR("transform_timeout %g refused: use 0..10 seconds; using 0.1", transform_timeout_);
+    transform_timeout_ = 0.1;
+  }
+  if (!target_frame_.empty()) {
+    tf_buffer_.reset(new tf2_ros::Buffer());
+    tf_listener_.reset(new tf2_ros::TransformListener(*tf_buffer_, nh));  // its own thread
+    pending_timer_ = nh.createWallTimer(ros::WallDuration(0.01), &PointCloudNodelet::pendingCb, this);
+  }
   sync_.connect(approximate_sync, queue_size, disparity_sub_, colour_sub_, left_info_sub_,
                 right_info_sub_, {"disparity", "left/image_rect_color", "left/camera_info", "right/camera_info"},
                 boost::bind(&PointCloudNodelet::inputCb, this, _1, _2, _3, _4),
@@ -151,9 +186,61 @@ void PointCloudNodelet::inputCb(const DisparityImageConstPtr& disparity, const I
   }
   diagnostics_.computeTime(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  if (want_points) points_pub_.publish(points);
   if (want_depth) depth_pub_.publish(depth);
+  if (want_points && !target_frame_.empty() && target_frame_ != points->header.frame_id) {
+    std::string ignored;
+    if (publishTransformed(points, &ignored)) {
+      diagnostics_.outputPublished();
+      return;
+    }
+    std::lock_guard<std::mutex> lock(pending_mutex_);
+    if (pending_.size() >= kMaxPendingClouds) {
+      reject("points2 of " + std::to_string(pending_.front().points->header.stamp.toSec()) +
+             " dropped: more than " + std::to_string(kMaxPendingClouds) + " clouds wait for the transform to " +
+             target_frame_);
+      pending_.pop_front();
+    }
+    pending_.push_back({points, ros::WallTime::now() + ros::WallDuration(transform_timeout_)});
+    return;
+  }
+  if (want_points) points_pub_.publish(points);
   diagnostics_.outputPublished();
+}
+
+bool PointCloudNodelet::publishTransformed(const sensor_msgs::PointCloud2ConstPtr& points, std::string* error) {
+  const std::string& source = points->header.frame_id;
+  if (!tf_buffer_->canTransform(target_frame_, source, points->header.stamp, ros::Duration(0), error))
+    return false;
+  try {
+    const geometry_msgs::TransformStamped transform =
+        tf_buffer_->lookupTransform(target_frame_, source, points->header.stamp);
+    auto transformed = boost::make_shared<sensor_msgs::PointCloud2>();
+    tf2::doTransform(*points, *transformed, transform);
+    transformed->header.frame_id = target_frame_;
+    points_pub_.publish(transformed);
+    return true;
+  } catch (const tf2::TransformException& e) {
+    *error = e.what();
+    return false;
+  }
+}
+
+void PointCloudNodelet::pendingCb(const ros::WallTimerEvent&) {
+  std::lock_guard<std::mutex> lock(pending_mutex_);
+  while (!pending_.empty()) {
+    PendingCloud& cloud = pending_.front();
+    std::string error;
+    if (publishTransformed(cloud.points, &error)) {
+      diagnostics_.outputPublished();
+    } else if (ros::WallTime::now() >= cloud.deadline) {
+      reject("points2 not published: no transform from " + cloud.points->header.frame_id + " to " +
+             target_frame_ + " at " + std::to_string(cloud.points->header.stamp.toSec()) + " within " +
+             std::to_string(transform_timeout_) + " s" + (error.empty() ? "" : ": " + error));
+    } else {
+      return;  // the oldest still waits; the later ones wait behind it, in order
+    }
+    pending_.pop_front();
+  }
 }
 
 }  // namespace embedded_stereo

@@ -13,6 +13,7 @@
 #include "embedded_stereo/backends/fpga_backend.h"
 #include "embedded_stereo/core/confidence_filter.h"
 #include "embedded_stereo/core/grey_image.h"
+#include "embedded_stereo/core/rectification/affine_rectifier.h"
 #include "embedded_stereo/core/sad_matcher.h"
 #include "embedded_stereo/tools/disparity_file.h"
 #include "embedded_stereo/tools/stereo_options.h"
@@ -30,13 +31,15 @@ struct StereoMatchArguments {
   StereoOptions options;
   std::string backend = "embedded_stereo/cpu";
   BackendSettings backend_settings;  // --device, --fallback, --device-timeout
+  std::string affine;                // --affine FILE.yaml: correction of the right image
+  AffineCorrection affine_correction;
 };
 
 // Flags of the tool itself (besides one flag per option of the table).
 bool takesValue(const std::string& flag) {
   return flag == "left" || flag == "right" || flag == "output" || flag == "config" ||
          flag == "repeat" || flag == "backend" || flag == "device" || flag == "fallback" ||
-         flag == "device-timeout";
+         flag == "device-timeout" || flag == "affine";
 }
 
 // Parses argv in order: --config loads its YAML where it stands and --raw switches off what
@@ -87,6 +90,10 @@ Status parseArguments(int argc, const char* const* argv, StereoMatchArguments* a
     } else if (flag == "config") {
       const Status s = loadOptionsYamlFile(value, &args->options);
       if (!s.ok()) return s;
+    } else if (flag == "affine") {
+      const Status s = readAffineCorrection(value, &args->affine_correction);
+      if (!s.ok()) return Status::Error("--affine: " + s.message());
+      args->affine = value;
     } else if (flag == "backend") {
       if (value != "embedded_stereo/cpu" && value != "embedded_stereo/fpga") {
         return Status::Error("--backend '" + value + "': use embedded_stereo/cpu or embedded_stereo/fpga");
@@ -150,6 +157,9 @@ std::string stereoMatchUsage() {
        "                             .png: uint16 disparity x 256, invalid = 0\n"
        "  --config FILE.yaml         options as in config/default.yaml (flags after it override it)\n"
        "  --raw                      plain winner-take-all SAD: no prefilter, no subpixel, no checks\n"
+       "  --affine FILE.yaml         affine rectification of the right image before matching, as the\n"
+       "                             rectify nodelet's `affine` mode (config/affine_identity.yaml,\n"
+       "                             estimate_affine writes it)\n"
        "  --repeat N                 run N times and print 'median_ms: <value>'\n"
        "  --print-config             print the effective options as YAML (no matching)\n"
        "  --backend NAME             embedded_stereo/cpu (default) or embedded_stereo/fpga\n"
@@ -207,6 +217,19 @@ int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::os
       err << "stereo_match: " << s.message() << "\n";
       return kExitFailure;
     }
+  }
+  // The right image's grey levels through the affine correction (a new image: right_grey may
+  // be a header of the decoded input).
+  if (!args.affine.empty()) {
+    AffineRectifier rectifier;
+    cv::Mat rectified;
+    Status a = rectifier.configure(args.affine_correction, right_grey.size());
+    if (a.ok()) a = rectifier.apply(right_grey, &rectified);
+    if (!a.ok()) {
+      err << "stereo_match: --affine " << args.affine << ": " << a.message() << "\n";
+      return kExitBadUsage;
+    }
+    right_grey = rectified;
   }
 
   std::unique_ptr<StereoBackend> backend;

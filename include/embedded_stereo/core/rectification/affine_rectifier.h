@@ -2,6 +2,15 @@
 // fixed-point source coordinates per output pixel (kAffineFractionBits fraction bits) and
 // integer bilinear interpolation with rounding. Pixels whose source falls outside the raw
 // image are 0. No allocation per frame once configured for a size and the output has it.
+//
+// The arithmetic, exactly (what a test or an FPGA reproduces): for output pixel (x, y) the
+// source (sx, sy) = affineInverseMatrix() * (x, y, 1) in doubles, X = llround(sx * 256),
+// Y = llround(sy * 256). Outside unless 0 <= X <= (w - 1) * 256 and 0 <= Y <= (h - 1) * 256.
+// x0 = X >> 8, fx = X & 255 (y0, fy likewise); p(i, j) the raw pixel at (x0 + i, y0 + j),
+// where a neighbour beyond the last column / row (weight 0 there) reads the edge pixel;
+// out = ((256 - fx)(256 - fy) p00 + fx (256 - fy) p10 + (256 - fx) fy p01 + fx fy p11 + 2^15) >> 16
+// per channel, in unsigned 32-bit arithmetic (exact for 16-bit pixels too). So the identity
+// gives the input back exactly, and an integer shift moves pixels exactly.
 #pragma once
 
 #include <cstdint>
@@ -32,8 +41,8 @@ class AffineRectifier {
  private:
   AffineCorrection correction_;
   cv::Size size_;
-  // Per output pixel: source position in fixed point (x, y) << kAffineFractionBits, or
-  // INT32_MIN in x when the 2x2 neighbourhood is not inside the raw image.
+  // Per output pixel, row-major: source position in fixed point (X, Y) as above, or
+  // INT32_MIN in map_x_ when the source is outside the raw image.
   std::vector<int32_t> map_x_, map_y_;
 };
 
