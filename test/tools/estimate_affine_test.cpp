@@ -13,7 +13,9 @@
 
 #include "../support/test_data.h"
 #include "embedded_stereo/core/rectification/affine_correction.h"
+#include "embedded_stereo/tools/camera_info_yaml.h"
 #include "embedded_stereo/tools/disparity_file.h"
+#include "embedded_stereo/tools/stereo_bag.h"
 #include "embedded_stereo/tools/stereo_match.h"
 #include "tool_test_support.h"
 
@@ -57,6 +59,7 @@ class EstimateAffineTest : public ::testing::Test {
     right_ = folder_.file("right.png");
     ASSERT_TRUE(cv::imwrite(left_, left_image_));
     ASSERT_TRUE(cv::imwrite(right_, raw));
+    raw_ = raw;
     // The reference twice: 8-bit PNG in full-size pixels (x 2 at half size), and PFM.
     gt_png_ = folder_.file("gt.png");
     gt_pfm_ = folder_.file("gt.pfm");
@@ -69,7 +72,7 @@ class EstimateAffineTest : public ::testing::Test {
   }
 
   TemporaryFolder folder_{"estimate_affine_test"};
-  cv::Mat left_image_, right_image_;
+  cv::Mat left_image_, right_image_, raw_;
   AffineCorrection truth_;
   std::string left_, right_, gt_png_, gt_pfm_;
 };
@@ -114,6 +117,43 @@ TEST_F(EstimateAffineTest, WritesTheCorrectionWithTheReportAsComments) {
   EXPECT_NE(no_reference.out.find("tx: 0, not estimated"), std::string::npos) << no_reference.out;
   ASSERT_TRUE(readAffineCorrection(output, &c).ok());
   EXPECT_EQ(c.tx, 0.0);
+}
+
+// Pairs from a bag as make_stereo_bag writes it (three frames of the misaligned pair): the same
+// roll and ty as from the files; a bag without the topics is refused by name.
+TEST_F(EstimateAffineTest, ReadsPairsFromABag) {
+  StereoBagFrame frame;
+  frame.left = left_image_;
+  frame.right = raw_;
+  const double f = left_image_.cols;
+  frame.left_info = makeRectifiedCameraInfo(left_image_.cols, left_image_.rows, f, (left_image_.cols - 1) * 0.5,
+                                            (left_image_.rows - 1) * 0.5, 0.0);
+  frame.right_info = makeRectifiedCameraInfo(left_image_.cols, left_image_.rows, f, (left_image_.cols - 1) * 0.5,
+                                             (left_image_.rows - 1) * 0.5, 0.1);
+  frame.left_info.header.frame_id = "left_optical";
+  frame.right_info.header.frame_id = "right_optical";
+  StereoBagOptions options;
+  options.path = folder_.file("pairs.bag");
+  options.topic_namespace = "/rig";
+  const std::vector<StereoBagFrame> frames(3, frame);
+  ASSERT_TRUE(writeStereoBag(frames, options).ok());
+  const std::string output = folder_.file("bag.yaml");
+  const ToolRun run = estimateAffine({"--bag", options.path, "--namespace", "/rig", "--bag-pairs", "2",
+                                      "--output", output});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err << run.out;
+  AffineCorrection c;
+  ASSERT_TRUE(readAffineCorrection(output, &c).ok());
+  EXPECT_NEAR(c.roll_degrees, truth_.roll_degrees, 0.05);
+  EXPECT_NEAR(c.ty, truth_.ty, 0.2);
+  const std::string text = readText(output);
+  EXPECT_NE(text.find("# estimate_affine from 2 pairs"), std::string::npos) << text;
+  EXPECT_NE(text.find("pairs.bag at 1600000000"), std::string::npos) << text;
+  const ToolRun wrong_namespace = estimateAffine({"--bag", options.path, "--output", output});
+  EXPECT_EQ(wrong_namespace.exit_code, kExitFailure);
+  EXPECT_NE(wrong_namespace.err.find("/stereo/left/image_raw"), std::string::npos) << wrong_namespace.err;
+  const ToolRun not_a_bag = estimateAffine({"--bag", left_, "--output", output});
+  EXPECT_EQ(not_a_bag.exit_code, kExitFailure);
+  EXPECT_NE(not_a_bag.err.find("cannot read bag"), std::string::npos) << not_a_bag.err;
 }
 
 TEST_F(EstimateAffineTest, AYawedCameraExits3AndStillWritesTheFile) {

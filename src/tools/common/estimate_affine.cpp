@@ -10,6 +10,7 @@
 
 #include "embedded_stereo/core/rectification/affine_correction.h"
 #include "embedded_stereo/core/rectification/affine_estimation.h"
+#include "embedded_stereo/tools/bag_image_pairs.h"
 #include "embedded_stereo/tools/disparity_file.h"
 #include "embedded_stereo/tools/stereo_match.h"
 #include "embedded_stereo/tools/stereo_options.h"
@@ -21,6 +22,8 @@ namespace {
 
 struct EstimateAffineArguments {
   std::vector<std::string> left, right, reference;
+  std::string bag, bag_namespace = "/stereo";
+  int bag_pairs = 5;
   double reference_scale = 1.0;  // 8-bit PNG references: disparity = value / scale
   std::string output;
   AffineEstimationOptions options;
@@ -41,7 +44,8 @@ Status parseArguments(int argc, const char* const* argv, EstimateAffineArguments
     const bool takes_value = arg == "--left" || arg == "--right" || arg == "--output" ||
                              arg == "--reference-disparity" || arg == "--reference-scale" ||
                              arg == "--features" || arg == "--max-features" ||
-                             arg == "--max-disparity" || arg == "--insufficiency-threshold";
+                             arg == "--max-disparity" || arg == "--insufficiency-threshold" ||
+                             arg == "--bag" || arg == "--namespace" || arg == "--bag-pairs";
     if (!takes_value) return Status::Error("unknown argument '" + arg + "'");
     if (i + 1 >= argc) return Status::Error(arg + " needs a value");
     const std::string value = argv[++i];
@@ -54,6 +58,13 @@ Status parseArguments(int argc, const char* const* argv, EstimateAffineArguments
       args->reference.push_back(value);
     } else if (arg == "--output") {
       args->output = value;
+    } else if (arg == "--bag") {
+      args->bag = value;
+    } else if (arg == "--namespace") {
+      args->bag_namespace = value;
+    } else if (arg == "--bag-pairs") {
+      s = parseInt(arg, value, &args->bag_pairs);
+      if (s.ok() && args->bag_pairs < 1) s = Status::Error("--bag-pairs must be >= 1");
     } else if (arg == "--features") {
       if (value != "orb" && value != "akaze") return Status::Error("--features must be orb or akaze");
       args->options.features = value;
@@ -69,11 +80,14 @@ Status parseArguments(int argc, const char* const* argv, EstimateAffineArguments
     }
     if (!s.ok()) return s;
   }
-  if (args->left.empty() || args->right.empty()) return Status::Error("--left and --right are required");
+  if (args->bag.empty() && (args->left.empty() || args->right.empty()))
+    return Status::Error("--left and --right (or --bag) are required");
   if (args->left.size() != args->right.size()) {
     return Status::Error("--left is given " + std::to_string(args->left.size()) + " times but --right " +
                          std::to_string(args->right.size()) + " times (one of each per pair)");
   }
+  if (!args->reference.empty() && !args->bag.empty())
+    return Status::Error("--reference-disparity is for --left/--right pairs, not --bag");
   if (!args->reference.empty() && args->reference.size() != args->left.size()) {
     return Status::Error("--reference-disparity is given " + std::to_string(args->reference.size()) +
                          " times for " + std::to_string(args->left.size()) +
@@ -112,6 +126,7 @@ Status readReference(const std::string& path, double scale, cv::Mat* disparity) 
 
 std::string estimateAffineUsage() {
   return "usage: estimate_affine --left L --right R [--left L2 --right R2 ...] --output FILE.yaml\n"
+         "                       [--bag FILE [--namespace /stereo] [--bag-pairs 5]]\n"
          "                       [--features orb|akaze] [--fit-scale] [--reference-disparity D ...]\n"
          "\n"
          "Estimates the affine correction of the right camera (roll, ty, tx, optionally scale) from\n"
@@ -119,6 +134,9 @@ std::string estimateAffineUsage() {
          "vertical misalignment before and after, and writes the YAML that the rectify nodelet's\n"
          "`affine` mode and `stereo_match --affine` read (the report as comment lines on top).\n"
          "  --left FILE, --right FILE      one pair (repeat for more; all of one size)\n"
+         "  --bag FILE                     pairs from a bag: NS/left/image_raw and NS/right/image_raw\n"
+         "                                 with equal stamps, --bag-pairs of them spread over the bag\n"
+         "  --namespace NS, --bag-pairs N  the bag's topic namespace [/stereo], pairs used [5]\n"
          "  --output FILE.yaml             the correction (config/affine_identity.yaml lists the keys)\n"
          "  --features orb|akaze           features matched between the views [orb]\n"
          "  --max-features N               strongest features kept per image [5000]\n"
@@ -154,7 +172,9 @@ int runEstimateAffine(int argc, const char* const* argv, std::ostream& out, std:
     return kExitFailure;
   }
   std::vector<AffineEstimationPair> pairs(args.left.size());
-  for (size_t i = 0; i < pairs.size(); ++i) {
+  std::vector<std::string> sources;
+  for (size_t i = 0; i < args.left.size(); ++i) sources.push_back(args.left[i] + " | " + args.right[i]);
+  for (size_t i = 0; i < args.left.size(); ++i) {
     s = readImage(args.left[i], &pairs[i].left);
     if (s.ok()) s = readImage(args.right[i], &pairs[i].right);
     if (s.ok() && !args.reference.empty()) {
@@ -163,6 +183,21 @@ int runEstimateAffine(int argc, const char* const* argv, std::ostream& out, std:
     if (!s.ok()) {
       err << "estimate_affine: " << s.message() << "\n";
       return kExitFailure;
+    }
+  }
+  if (!args.bag.empty()) {
+    std::vector<BagImagePair> bag_pairs;
+    s = readBagImagePairs(args.bag, args.bag_namespace, args.bag_pairs, &bag_pairs);
+    if (!s.ok()) {
+      err << "estimate_affine: " << s.message() << "\n";
+      return kExitFailure;
+    }
+    for (const BagImagePair& b : bag_pairs) {
+      AffineEstimationPair pair;
+      pair.left = b.left;
+      pair.right = b.right;
+      pairs.push_back(pair);
+      sources.push_back(args.bag + " at " + std::to_string(b.stamp.toSec()));
     }
   }
   AffineEstimate estimate;
@@ -176,7 +211,7 @@ int runEstimateAffine(int argc, const char* const* argv, std::ostream& out, std:
   comment << "estimate_affine from " << pairs.size() << (pairs.size() == 1 ? " pair" : " pairs") << " ("
           << pairs[0].left.cols << "x" << pairs[0].left.rows << ", " << args.options.features
           << (args.options.fit_scale ? ", scale fitted" : "") << "):\n";
-  for (size_t i = 0; i < pairs.size(); ++i) comment << "  " << args.left[i] << " | " << args.right[i] << "\n";
+  for (const std::string& source : sources) comment << "  " << source << "\n";
   comment << report;
   s = writeAffineCorrection(args.output, estimate.correction, comment.str());
   if (!s.ok()) {
