@@ -37,7 +37,13 @@
     <arg name="rectify_mode" value="none"/>
   </include>
 
-  <test test-name="$(arg test_name)" pkg="embedded_stereo" type="capture_pipeline_test_node" time-limit="180">
+  <!-- The cases of this mode only (set_camera_info: the case storing a calibration too). -->
+  <arg if="$(arg set_camera_info)" name="cases"
+       value="CapturePipeline.EveryPairThroughThePipelineWithTheCaptureStamp:CapturePipeline.SetCameraInfoStoresTheCalibration"/>
+  <arg unless="$(arg set_camera_info)" name="cases"
+       value="CapturePipeline.EveryPairThroughThePipelineWithTheCaptureStamp"/>
+  <test test-name="$(arg test_name)" pkg="embedded_stereo" type="capture_pipeline_test_node" time-limit="180"
+        args="--gtest_filter=$(arg cases)">
     <param name="namespace" value="/stereo"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="dir" value="$(arg dir)"/>
