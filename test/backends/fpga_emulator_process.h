@@ -1,5 +1,5 @@
 // A real fpga_emulator process serving shm:NAME for a test (started with arguments, stopped
-// with a signal, its files removed), as the FPGA camera tests use it.
+// with a signal, its files removed), as the FPGA camera and fault tests use it.
 #pragma once
 
 #include <chrono>
@@ -61,6 +61,13 @@ class FpgaEmulatorProcess {
     int status = 0;
     ::waitpid(pid_, &status, 0);
     pid_ = -1;
+  }
+  // Waits for it to end on its own; false if it was not running. `status` as waitpid gives it.
+  bool waitForExit(int* status) {
+    if (pid_ <= 0) return false;
+    const bool ended = ::waitpid(pid_, status, 0) == pid_;
+    pid_ = -1;
+    return ended;
   }
   std::string device() const { return "shm:" + name_; }
 

@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "fpga_emulator_process.h"
 #include "../support/test_data.h"
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/backends/fpga_backend.h"
@@ -185,38 +186,14 @@ TEST(FpgaFaults, SettingsAreCheckedByName) {
 class FpgaEmulatorProcess : public ::testing::Test {
  protected:
   void start(const std::vector<std::string>& inject = {}) {
-    std::vector<std::string> args = {EMBEDDED_STEREO_FPGA_EMULATOR, "--device", "shm:" + name_};
+    std::vector<std::string> args;
     for (const std::string& f : inject) args.insert(args.end(), {"--inject", f});
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(&a[0]);
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    // Serving once its FIFOs exist.
-    for (int i = 0; i < 200 && ::access(fpga::shmIrqPath(name_).c_str(), F_OK) != 0; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ASSERT_TRUE(emulator_.start(args)) << "fpga_emulator did not start";
   }
-  void stop(int signal = SIGTERM) {
-    if (pid_ <= 0) return;
-    ::kill(pid_, signal);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    pid_ = -1;
-  }
-  void TearDown() override {
-    stop();
-    for (const std::string& p : {fpga::shmPath(name_), fpga::shmKickPath(name_), fpga::shmIrqPath(name_),
-                                fpga::shmCameraIrqPath(name_)})
-      std::remove(p.c_str());
-  }
-  std::string device() const { return "shm:" + name_; }
+  void stop(int signal = SIGTERM) { emulator_.stop(signal); }
+  std::string device() const { return emulator_.device(); }
 
-  const std::string name_ = "embedded_stereo_test_" + std::to_string(::getpid());
-  pid_t pid_ = -1;
+  testing_support::FpgaEmulatorProcess emulator_{"test"};
 };
 
 TEST_F(FpgaEmulatorProcess, ServesTheDriverBitExactOverSharedMemory) {
@@ -260,9 +237,8 @@ TEST_F(FpgaEmulatorProcess, AnEmulatorEndingMidFrameIsADeviceGone) {
   EXPECT_TRUE(fromFallback(by[1])) << by[1];
   EXPECT_NE(by[1].find("device gone"), std::string::npos) << by[1];
   int status = 0;
-  EXPECT_EQ(::waitpid(pid_, &status, 0), pid_);
+  EXPECT_TRUE(emulator_.waitForExit(&status));
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 3);
-  pid_ = -1;
 }
 
 }  // namespace

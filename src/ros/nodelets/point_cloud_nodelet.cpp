@@ -208,12 +208,9 @@ void PointCloudNodelet::inputCb(const DisparityImageConstPtr& disparity, const I
 }
 
 bool PointCloudNodelet::publishTransformed(const sensor_msgs::PointCloud2ConstPtr& points, std::string* error) {
-  const std::string& source = points->header.frame_id;
-  if (!tf_buffer_->canTransform(target_frame_, source, points->header.stamp, ros::Duration(0), error))
-    return false;
-  try {
+  try {  // no wait: a transform not there yet throws, and the cloud waits in pending_
     const geometry_msgs::TransformStamped transform =
-        tf_buffer_->lookupTransform(target_frame_, source, points->header.stamp);
+        tf_buffer_->lookupTransform(target_frame_, points->header.frame_id, points->header.stamp);
     auto transformed = boost::make_shared<sensor_msgs::PointCloud2>();
     tf2::doTransform(*points, *transformed, transform);
     transformed->header.frame_id = target_frame_;

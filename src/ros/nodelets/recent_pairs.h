@@ -4,6 +4,7 @@
 // them costs a copy per interval, not per frame.
 #pragma once
 
+#include <cmath>
 #include <deque>
 #include <mutex>
 #include <vector>
@@ -28,18 +29,14 @@ class RecentPairs {
   // Whether a view with this stamp would be kept (a pair is due, or this completes one).
   bool wants(const ros::Time& stamp) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (capacity_ <= 0) return false;
-    if (!pending_stamp_.isZero() && std::abs((stamp - pending_stamp_).toSec()) <= tolerance_) return true;
-    return last_kept_.isZero() || stamp < last_kept_ || (stamp - last_kept_).toSec() >= interval_;
+    return capacity_ > 0 && (matchesPending(stamp) || due(stamp));
   }
 
   // Offers one grey view (copied if wanted).
   void offer(bool left, const ros::Time& stamp, const cv::Mat& grey) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (capacity_ <= 0) return;
-    const bool matches_pending =
-        !pending_stamp_.isZero() && std::abs((stamp - pending_stamp_).toSec()) <= tolerance_;
-    if (matches_pending && left != pending_left_) {
+    if (matchesPending(stamp) && left != pending_left_) {
       AffineEstimationPair pair;
       (left ? pair.left : pair.right) = grey.clone();
       (left ? pair.right : pair.left) = pending_;
@@ -50,8 +47,7 @@ class RecentPairs {
       pending_.release();
       return;
     }
-    const bool due = last_kept_.isZero() || stamp < last_kept_ || (stamp - last_kept_).toSec() >= interval_;
-    if (!due) return;
+    if (!due(stamp)) return;
     pending_left_ = left;
     pending_stamp_ = stamp;
     grey.copyTo(pending_);
@@ -63,6 +59,15 @@ class RecentPairs {
   }
 
  private:
+  // (mutex_ held) The stamp completes the waiting view's pair.
+  bool matchesPending(const ros::Time& stamp) const {
+    return !pending_stamp_.isZero() && std::abs((stamp - pending_stamp_).toSec()) <= tolerance_;
+  }
+  // (mutex_ held) A new pair is due: none kept yet, stamps went back, or an interval passed.
+  bool due(const ros::Time& stamp) const {
+    return last_kept_.isZero() || stamp < last_kept_ || (stamp - last_kept_).toSec() >= interval_;
+  }
+
   mutable std::mutex mutex_;
   int capacity_ = 0;
   double interval_ = 1.0, tolerance_ = 0.005;
