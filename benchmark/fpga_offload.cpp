@@ -141,6 +141,18 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
                 statusValue(status, "modelled device time (ms)").c_str(),
                 statusValue(status, "modelled CPU bus time (ms)").c_str(), one_ms, median(all), host_ms,
                 100.0 * host_ms / one_ms, driving_ms, 100.0 * driving_ms / one_ms, median(convert));
+    // The same frame once through the RTL core under Verilator: its own cycle count (CYCLES).
+    FpgaBackend rtl;
+    s = rtl.initialize({{"device", "verilator"}, {"fallback", "none"}, {"device_timeout", "600"}});
+    if (s.ok()) s = rtl.configure(o);
+    if (s.ok()) s = rtl.compute(left, right, &fpga_evidence);
+    if (s.ok() && fpga_evidence.backend != "fpga") s = Status::Error("the frame was not from the device");
+    const BackendStatus measured = rtl.status();
+    std::printf("  %-28s | %9s %5s ms %5s ms | the RTL core's measured cycles (Verilator)%s\n", "  RTL",
+                s.ok() ? statusValue(measured, "modelled hardware frame rate (Hz)").c_str() : "-",
+                s.ok() ? statusValue(measured, "modelled device time (ms)").c_str() : "-",
+                s.ok() ? statusValue(measured, "modelled CPU bus time (ms)").c_str() : "-",
+                s.ok() ? "" : (": failed: " + s.message()).c_str());
   }
 }
 

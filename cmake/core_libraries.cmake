@@ -38,14 +38,38 @@ add_custom_command(
   COMMENT "Generating the FPGA interface from hw/registers.yaml")
 add_custom_target(embedded_stereo_fpga_interface DEPENDS ${FPGA_INTERFACE_HEADER} ${FPGA_INTERFACE_VERILOG})
 
+# The RTL core (hw/rtl/, top stereo_sad_core) under Verilator: Debian's verilator turns it into
+# C++ and builds that into a static library at build time (lint warnings are errors: the core
+# stays clean under -Wall). The FPGA backend's `verilator` device and fpga_emulator --core
+# verilator run it; Verilator's own runtime is compiled into the backends library below.
+file(GLOB RTL_SOURCES ${PROJECT_SOURCE_DIR}/hw/rtl/*.v)
+set(VERILATED_DIR ${EMBEDDED_STEREO_GENERATED_DIR}/verilated)
+set(VERILATED_LIBRARY ${VERILATED_DIR}/Vstereo_sad_core__ALL.a)
+set(VERILATOR_ROOT /usr/share/verilator)
+add_custom_command(
+  OUTPUT ${VERILATED_LIBRARY} ${VERILATED_DIR}/Vstereo_sad_core.h
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${VERILATED_DIR}
+  COMMAND /usr/bin/verilator --cc --build -j 2 -O3 -Wall --top-module stereo_sad_core
+          --prefix Vstereo_sad_core --Mdir ${VERILATED_DIR} -I${PROJECT_SOURCE_DIR}/hw/rtl
+          -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator.log
+  DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG}
+  COMMENT "Verilating hw/rtl/stereo_sad_core.v")
+add_custom_target(embedded_stereo_verilated DEPENDS ${VERILATED_LIBRARY})
+add_dependencies(embedded_stereo_verilated embedded_stereo_fpga_interface)
+
 # Backends: the interface, the CPU backend and the FPGA backend with its driver, links and
 # device model (src/backends/fpga/); *_main.cpp files are programs, not library code.
 file(GLOB_RECURSE BACKEND_SOURCES ${PROJECT_SOURCE_DIR}/src/backends/*.cpp)
 list(FILTER BACKEND_SOURCES EXCLUDE REGEX "/plugins/|_main\\.cpp$")
-add_library(embedded_stereo_backends ${BACKEND_SOURCES})
-add_dependencies(embedded_stereo_backends embedded_stereo_fpga_interface)
+set(VERILATOR_RUNTIME ${VERILATOR_ROOT}/include/verilated.cpp ${VERILATOR_ROOT}/include/verilated_threads.cpp)
+set_source_files_properties(${VERILATOR_RUNTIME} PROPERTIES COMPILE_FLAGS "-w")
+add_library(embedded_stereo_backends ${BACKEND_SOURCES} ${VERILATOR_RUNTIME})
+add_dependencies(embedded_stereo_backends embedded_stereo_fpga_interface embedded_stereo_verilated)
 target_include_directories(embedded_stereo_backends PUBLIC ${EMBEDDED_STEREO_GENERATED_DIR}/include)
-target_link_libraries(embedded_stereo_backends embedded_stereo_core rt)
+target_include_directories(embedded_stereo_backends PRIVATE ${VERILATED_DIR} ${VERILATOR_ROOT}/include
+                           ${VERILATOR_ROOT}/include/vltstd)
+find_package(Threads REQUIRED)
+target_link_libraries(embedded_stereo_backends embedded_stereo_core rt ${VERILATED_LIBRARY} Threads::Threads)
 
 # fpga_emulator: the device served on a shared-memory file (shm:NAME).
 add_executable(fpga_emulator ${PROJECT_SOURCE_DIR}/src/backends/fpga/fpga_emulator_main.cpp)

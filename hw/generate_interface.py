@@ -104,8 +104,11 @@ def cpp(spec):
             f"constexpr double kSramClockHz = {t['sram_clock_hz']:.1f};",
             f"constexpr int kSramBatch = {t['sram_batch']};",
             f"constexpr double kCpuBusWordSeconds = {t['cpu_bus_word_ns']}e-9;",
-            f"constexpr int kRowLatencyCycles = {t['row_latency_cycles']};",
+            f"constexpr int kCpuBusWordNs = {t['cpu_bus_word_ns']};",
             f"constexpr int kStartCycles = {t['start_cycles']};",
+            f"constexpr int kSweepOverheadCycles = {t['sweep_overhead_cycles']};",
+            f"constexpr int kPassOverheadCycles = {t['pass_overhead_cycles']};",
+            f"constexpr int kWriteOverheadCycles = {t['write_overhead_cycles']};",
             "}  // namespace timing", "", "// Bands and results in SRAM.", "namespace result {",
             f"constexpr int kPixelsPerWord = {mem['pixels_per_word']};",
             f"constexpr int kWordsPerPixel = {mem['result_words_per_pixel']};",
@@ -226,8 +229,10 @@ def markdown_tables(spec):
             f"| SRAM clock | {t['sram_clock_hz'] / 1e6:g} MHz |",
             f"| SRAM batch (read/write switch) | {t['sram_batch']} requests |",
             f"| CPU bus word | {t['cpu_bus_word_ns']} ns |",
-            f"| pipeline fill per output row | {t['row_latency_cycles']} cycles |",
-            f"| start-up per run | {t['start_cycles']} cycles |"]
+            f"| start-up per run | {t['start_cycles']} cycles |",
+            f"| per sweep (an input row), beyond a cycle a column | {t['sweep_overhead_cycles']} cycles |",
+            f"| per pass, beyond a cycle a column | {t['pass_overhead_cycles']} cycles |",
+            f"| per result row's write, beyond the SRAM's time | {t['write_overhead_cycles']} cycles |"]
     out += ["", camera_tables(spec)]
     return "\n".join(out)
 

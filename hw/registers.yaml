@@ -26,17 +26,25 @@ limits:
   max_range: 128           # disparities searched per pixel
   min_min_disparity: -128
   max_max_disparity: 255
-  parallel_disparities: 16 # SAD lanes: disparities costed per logic cycle
+  parallel_disparities: 8  # SAD lanes: disparities costed per logic cycle (what fits the S3E500, docs/fpga_core.md)
   prefilters: [none, xsobel]
 
-# The timing model of the device model (and of the RTL core, issue 10).
+# The timing model: the cycles of the RTL core (hw/rtl/stereo_sad_core.v), which runs a band
+# as phases one after the other (docs/fpga_core.md): start (register read-in, band checks);
+# window + 1 + rows sweeps, each reading one input row of both images from SRAM at a column a
+# cycle; per result row ceil(range / parallel_disparities) passes of a column a cycle; per
+# result row the write of its result planes, two words a cycle as fast as the SRAM takes them.
+# The constants are the RTL's; the co-simulation test checks the model within 2 % of the cycles
+# the RTL measures.
 timing:
   logic_clock_hz: 50000000     # M6CLK (thesis 2.1)
   sram_clock_hz: 80000000      # MEMCLK, highest stable setting of the first PCB (thesis Table 2-4)
   sram_batch: 12               # requests batched per read/write switch (thesis eq. 2.1, Table 2-2)
   cpu_bus_word_ns: 37          # one 16-bit CPU bus access, four PXA255 memory clocks (thesis 2.4.2)
-  row_latency_cycles: 32       # pipeline fill per output row (line buffers, adder trees, comparators)
-  start_cycles: 64             # register read-in and band set-up per run
+  start_cycles: 6              # START to the first sweep: register read-in and the band checks
+  sweep_overhead_cycles: 8     # per sweep beyond a cycle a column: first SRAM answer, the column past the edge
+  pass_overhead_cycles: 27     # per pass beyond a cycle a column: shift-register fill, lanes, selector chain, right-view tree
+  write_overhead_cycles: 3     # per result row beyond the SRAM's words: pipeline and phase change
 
 # Registers: offsets in 16-bit words from the start of the device region. access: ro (the
 # host only reads), rw (the host writes, the device reads), wc (write 1 to act; reads 0).

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that embedded_stereo needs to build, test and run the demo
-# (ROS 1 as Debian packages it, OpenCV, Eigen, yaml-cpp, GoogleTest, the Aloe data in opencv-doc).
+# (ROS 1 as Debian packages it, OpenCV, Eigen, yaml-cpp, GoogleTest, Verilator and yosys for the
+# RTL core, the Aloe data in opencv-doc).
 # Packages already installed are skipped; nothing is done when all are there.
 #   scripts/install_deps.sh            # build, test and demo
 #   scripts/install_deps.sh --rviz     # also rviz, for playback.launch rviz:=true
@@ -23,6 +24,8 @@ PACKAGES=(
   # libraries and tests
   libopencv-dev python3-opencv libeigen3-dev libyaml-cpp-dev python3-yaml
   libgtest-dev google-mock libbenchmark-dev libstd-srvs-dev
+  # the RTL SAD core: Verilator (co-simulation, built into the FPGA backend), yosys (hw/synth.sh)
+  verilator yosys
   # demo: the Aloe pair, plots, a virtual display for screenshots
   opencv-doc python3-matplotlib python3-numpy xvfb
 )

@@ -189,7 +189,7 @@ TEST_F(FpgaDevice, TheDriverRefusesAWrongIdentity) {
   EXPECT_NE(s.message().find("is not the stereo core"), std::string::npos) << s.message();
   EXPECT_TRUE(driver.open("model", 0.1).ok());
   s = driver.open("usb:0", 0.1);
-  EXPECT_NE(s.message().find("use uio:/dev/uioN, shm:NAME or model"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("use uio:/dev/uioN, shm:NAME, model or verilator"), std::string::npos) << s.message();
   s = driver.open("shm:embedded_stereo_nobody_serves_this", 0.1);
   EXPECT_NE(s.message().find("no fpga_emulator serves"), std::string::npos) << s.message();
   s = driver.open("model:melt:3", 0.1);

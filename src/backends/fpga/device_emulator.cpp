@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <thread>
 
-#include "timing_model.h"
+#include "sad_core_model.h"
 
 namespace embedded_stereo {
 namespace fpga {
@@ -35,8 +35,9 @@ bool FaultInjection::any() const {
   return hang_every || checksum_every || bitflip_every || exit_every || slow_ms || camera_stop_after || wrong_identity;
 }
 
-DeviceEmulator::DeviceEmulator(DeviceMemory memory, FaultInjection faults)
-    : memory_(memory), faults_(faults), camera_(memory, faults.camera_stop_after) {}
+DeviceEmulator::DeviceEmulator(DeviceMemory memory, FaultInjection faults, CoreKind core)
+    : memory_(memory), faults_(faults), core_(makeSadCore(core, memory.sram)),
+      camera_(memory, faults.camera_stop_after) {}
 
 void DeviceEmulator::powerUp() {
   for (uint32_t i = 0; i < kRegisterWords; ++i) memory_.write(i, 0);
@@ -113,19 +114,23 @@ void DeviceEmulator::run(Outcome* outcome) {
     return;
   }
   const BandRegisters band = BandRegisters::read(memory_);
-  uint16_t code = checkBand(band);
-  // The camera interfaces own their frame buffers while CAMERA_BUFFERS > 0.
-  if (code == error::NONE && (camera_.overlapsFrameBuffers(band.left_base, band.inputWords()) ||
-                              camera_.overlapsFrameBuffers(band.right_base, band.inputWords()) ||
-                              camera_.overlapsFrameBuffers(band.result_base, band.resultWords()))) {
-    code = error::BAD_MEMORY;
+  // The camera interfaces own their frame buffers while CAMERA_BUFFERS > 0: the arbiter in
+  // front of the SRAM refuses a band that would touch them before the core starts.
+  CoreRun result;
+  if (checkBand(band) == error::NONE && (camera_.overlapsFrameBuffers(band.left_base, band.inputWords()) ||
+                                         camera_.overlapsFrameBuffers(band.right_base, band.inputWords()) ||
+                                         camera_.overlapsFrameBuffers(band.result_base, band.resultWords()))) {
+    result.error = error::BAD_MEMORY;
+  } else {
+    result = core_->run(band, frame_id);
   }
+  const uint16_t code = result.error;
   uint16_t status = 0;
   if (code != error::NONE) {
     status = bits::STATUS_ERROR | static_cast<uint16_t>(code << bits::STATUS_ERROR_CODE_SHIFT);
     memory_.write(reg::RUNS_FAILED, static_cast<uint16_t>(memory_.read(reg::RUNS_FAILED) + 1));
   } else {
-    uint32_t checksum = runSadCore(band, memory_.sram, &scratch_);
+    uint32_t checksum = result.checksum;
     if (fault == FrameFault::kChecksum) checksum ^= 0x00010001u;
     if (fault == FrameFault::kBitflip) {
       // A bit of the middle result row's best cost, as a disturbed SRAM write would leave it.
@@ -133,9 +138,8 @@ void DeviceEmulator::run(Outcome* outcome) {
       memory_.sram[band.result_base + result::wordOffset(row, result::BEST_COST, band.result_words, band.width, x)] ^= 0x0004;
     }
     if (faults_.slow_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(faults_.slow_ms));
-    const RunTiming timing = runTiming(band);
     memory_.write32(reg::RESULT_CHECKSUM_LO, checksum);
-    memory_.write32(reg::CYCLES_LO, static_cast<uint32_t>(timing.cycles));
+    memory_.write32(reg::CYCLES_LO, result.cycles);
     memory_.write(reg::RESULT_FRAME_ID, frame_id);
     memory_.write(reg::RUNS_DONE, static_cast<uint16_t>(memory_.read(reg::RUNS_DONE) + 1));
     status = bits::STATUS_DONE;

@@ -6,12 +6,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "camera_interface_model.h"
 #include "device_memory.h"
 #include "embedded_stereo/core/status.h"
-#include "sad_core_model.h"
+#include "sad_core.h"
 
 namespace embedded_stereo {
 namespace fpga {
@@ -39,7 +40,8 @@ constexpr int kFrameIdBandBits = 6;
 
 class DeviceEmulator {
  public:
-  DeviceEmulator(DeviceMemory memory, FaultInjection faults);
+  // `core`: the device model or the RTL under Verilator (sad_core.h) computes the bands.
+  DeviceEmulator(DeviceMemory memory, FaultInjection faults, CoreKind core = CoreKind::kModel);
 
   // The cameras wired to the device (before powerUp(); without it: the test pattern at
   // 30 Hz). An error when the feed's files cannot be read.
@@ -74,7 +76,7 @@ class DeviceEmulator {
 
   DeviceMemory memory_;
   FaultInjection faults_;
-  SadCoreScratch scratch_;
+  std::unique_ptr<SadCore> core_;
   CameraInterfaceModel camera_;
   long frames_ = 0;           // frames seen (1-based once the first START arrives)
   int frame_number_ = -1;     // frame number of the last START

@@ -189,13 +189,14 @@ class MmapLink : public DeviceLink {
   void* sram_ = MAP_FAILED;
 };
 
-// The emulator's device in this process: CONTROL writes run it at once; its clock runs
-// virtually, advanced while the host waits for the camera interrupt.
+// The emulator's device in this process (its core the device model, or the RTL under
+// Verilator): CONTROL writes run it at once; its clock runs virtually, advanced while the
+// host waits for the camera interrupt.
 class ModelLink : public DeviceLink {
  public:
-  explicit ModelLink(const FaultInjection& faults)
+  ModelLink(const FaultInjection& faults, CoreKind core)
       : registers_(kRegisterWords), sram_(kSramWords),
-        emulator_({registers_.data(), sram_.data()}, faults) {}
+        emulator_({registers_.data(), sram_.data()}, faults, core), core_(core) {}
 
   Status powerUp(const CameraFeedSettings& cameras) {
     const Status s = emulator_.attachCameras(cameras);
@@ -243,11 +244,12 @@ class ModelLink : public DeviceLink {
   }
 
   void drainInterrupts() override { pending_ = 0; }
-  std::string name() const override { return "model"; }
+  std::string name() const override { return toString(core_); }
 
  private:
   std::vector<uint16_t> registers_, sram_;
   DeviceEmulator emulator_;
+  CoreKind core_;
   int pending_ = 0, camera_pending_ = 0;
   bool gone_ = false;
 };
@@ -259,9 +261,21 @@ std::string shmKickPath(const std::string& name) { return "/dev/shm/" + name + "
 std::string shmIrqPath(const std::string& name) { return "/dev/shm/" + name + ".irq"; }
 std::string shmCameraIrqPath(const std::string& name) { return "/dev/shm/" + name + ".camera_irq"; }
 
-// The faults and camera settings of "model:SPEC,..." (none for "model").
+// "model[:SPEC,...]" or "verilator[:SPEC,...]": the core, and the faults and camera settings.
+static bool isInProcess(const std::string& device, CoreKind* core) {
+  for (CoreKind kind : {CoreKind::kModel, CoreKind::kVerilator}) {
+    const std::string name = toString(kind);
+    if (device == name || device.rfind(name + ":", 0) == 0) {
+      *core = kind;
+      return true;
+    }
+  }
+  return false;
+}
+
 static Status parseModelSpecs(const std::string& device, FaultInjection* faults, CameraFeedSettings* cameras) {
-  std::stringstream specs(device.size() > 6 ? device.substr(6) : "");
+  const size_t colon = device.find(':');
+  std::stringstream specs(colon == std::string::npos ? "" : device.substr(colon + 1));
   std::string spec;
   while (std::getline(specs, spec, ',')) {
     const Status s = CameraFeedSettings::isCameraSpec(spec) ? cameras->add(spec) : faults->add(spec);
@@ -269,8 +283,6 @@ static Status parseModelSpecs(const std::string& device, FaultInjection* faults,
   }
   return Status::Ok();
 }
-
-static bool isModel(const std::string& device) { return device == "model" || device.rfind("model:", 0) == 0; }
 
 Status checkDeviceName(const std::string& device) {
   if (device.rfind("uio:", 0) == 0 && device.size() > 4) return Status::Ok();
@@ -281,8 +293,9 @@ Status checkDeviceName(const std::string& device) {
   }
   FaultInjection faults;
   CameraFeedSettings cameras;
-  if (isModel(device)) return parseModelSpecs(device, &faults, &cameras);
-  return Status::Error("device '" + device + "': use uio:/dev/uioN, shm:NAME or model");
+  CoreKind core;
+  if (isInProcess(device, &core)) return parseModelSpecs(device, &faults, &cameras);
+  return Status::Error("device '" + device + "': use uio:/dev/uioN, shm:NAME, model or verilator");
 }
 
 Status openDeviceLink(const std::string& device, std::unique_ptr<DeviceLink>* link) {
@@ -292,8 +305,10 @@ Status openDeviceLink(const std::string& device, std::unique_ptr<DeviceLink>* li
   if (device.rfind("shm:", 0) == 0) return MmapLink::openShm(device.substr(4), link);
   FaultInjection faults;
   CameraFeedSettings cameras;
+  CoreKind core = CoreKind::kModel;
+  isInProcess(device, &core);
   parseModelSpecs(device, &faults, &cameras);
-  std::unique_ptr<ModelLink> model(new ModelLink(faults));
+  std::unique_ptr<ModelLink> model(new ModelLink(faults, core));
   const Status s = model->powerUp(cameras);
   if (!s.ok()) return Status::Error("device " + device + ": " + s.message());
   *link = std::move(model);

@@ -10,6 +10,8 @@
 //                  as fpga_emulator's --inject takes them and its cameras set up as its
 //                  --camera-* options do ("camera-rate:HZ", camera_feed.h). Its clock runs
 //                  virtually: waiting for the camera interrupt advances it to the next pair.
+//   verilator[:SPEC,...]  the same, its core the RTL (hw/rtl/stereo_sad_core.v) under
+//                  Verilator, cycle by cycle (sad_core.h): slow, for co-simulation.
 // The driver code above the link is the same for all three.
 #pragma once
 

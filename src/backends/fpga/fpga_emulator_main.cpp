@@ -6,7 +6,7 @@
 // pairs on it. Runs until SIGINT or SIGTERM (then removes the files), or until an injected
 // exit fault ends it as a vanishing device would (leaving them).
 //
-//   fpga_emulator --device shm:NAME [--core model] [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|camera-stop:N|identity]...
+//   fpga_emulator --device shm:NAME [--core model|verilator] [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|camera-stop:N|identity]...
 //                 [--camera-left GLOB --camera-right GLOB] [--camera-rate HZ] [--camera-skew-us US] [--no-cameras]
 #include <algorithm>
 #include <cerrno>
@@ -36,11 +36,13 @@ void onSignal(int) { g_stop = 1; }
 
 int usage(const std::string& problem) {
   std::cerr << "fpga_emulator: " << problem << "\n"
-            << "usage: fpga_emulator --device shm:NAME [--core model]\n"
+            << "usage: fpga_emulator --device shm:NAME [--core model|verilator]\n"
                "                     [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|camera-stop:N|identity]...\n"
                "                     [--camera-left GLOB --camera-right GLOB] [--camera-rate HZ]\n"
                "                     [--camera-skew-us US] [--no-cameras]\n"
                "Serves the FPGA stereo device on /dev/shm/NAME for the driver's shm:NAME link.\n"
+               "--core: the device model computes the bands (model, the default) or the RTL\n"
+               "core hw/rtl/stereo_sad_core.v under Verilator does, cycle by cycle (verilator).\n"
                "Faults (repeatable) act on every N-th frame; exit ends the process mid-frame;\n"
                "camera-stop:N silences the cameras after N frames. The cameras deliver grey image\n"
                "files (sorted, looped) or, without files, a moving test pattern, at HZ (30) with\n"
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
   std::string name;
   FaultInjection faults;
   CameraFeedSettings cameras;
+  CoreKind core = CoreKind::kModel;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("__", 0) == 0) continue;  // roslaunch's __name:=, __log:=
@@ -79,7 +82,8 @@ int main(int argc, char** argv) {
       }
       name = value.substr(4);
     } else if (arg == "--core") {
-      if (value != "model") return usage("--core: only 'model' (the device model) is built");
+      const Status s = parseCoreKind(value, &core);
+      if (!s.ok()) return usage("--core: " + s.message());
     } else if (arg == "--inject") {
       const Status s = faults.add(value);
       if (!s.ok()) return usage(s.message());
@@ -121,7 +125,7 @@ int main(int argc, char** argv) {
   const int camera_irq_fd = ::open(camera_irq_path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
   if (kick_fd < 0 || irq_fd < 0 || camera_irq_fd < 0) return fail("cannot open the FIFOs");
 
-  DeviceEmulator device({static_cast<volatile uint16_t*>(registers), static_cast<uint16_t*>(sram)}, faults);
+  DeviceEmulator device({static_cast<volatile uint16_t*>(registers), static_cast<uint16_t*>(sram)}, faults, core);
   if (const Status s = device.attachCameras(cameras); !s.ok()) {
     std::cerr << "fpga_emulator: " << s.message() << "\n";
     return 1;

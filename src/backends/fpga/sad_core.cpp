@@ -1,0 +1,91 @@
+#include "sad_core.h"
+
+#include "sad_core_model.h"
+#include "timing_model.h"
+#include "verilated_sad_core.h"
+
+namespace embedded_stereo {
+namespace fpga {
+namespace {
+
+class ModelCore : public SadCore {
+ public:
+  explicit ModelCore(uint16_t* sram) : sram_(sram) {}
+  CoreRun run(const BandRegisters& band, uint16_t) override {
+    CoreRun r;
+    r.error = checkBand(band);
+    if (r.error != error::NONE) return r;
+    r.checksum = runSadCore(band, sram_, &scratch_);
+    r.cycles = static_cast<uint32_t>(runTiming(band).cycles);
+    return r;
+  }
+
+ private:
+  uint16_t* sram_;
+  SadCoreScratch scratch_;
+};
+
+// The registers go to the RTL over the bus as the host wrote them, START, then the clock
+// runs until the core is idle again and the results are read back over the bus.
+class RtlCore : public SadCore {
+ public:
+  explicit RtlCore(uint16_t* sram) : core_(sram) { core_.powerUp(); }
+  CoreRun run(const BandRegisters& band, uint16_t frame_id) override {
+    core_.busWrite(reg::FRAME_ID, frame_id);
+    core_.busWrite(reg::WIDTH, static_cast<uint16_t>(band.width));
+    core_.busWrite(reg::HEIGHT, static_cast<uint16_t>(band.height));
+    core_.busWrite(reg::STRIDE, static_cast<uint16_t>(band.stride));
+    core_.busWrite(reg::WINDOW, static_cast<uint16_t>(band.window));
+    core_.busWrite(reg::MIN_DISPARITY, static_cast<uint16_t>(static_cast<int16_t>(band.min_disparity)));
+    core_.busWrite(reg::RANGE, static_cast<uint16_t>(band.range));
+    core_.busWrite(reg::PREFILTER, static_cast<uint16_t>(band.prefilter));
+    core_.busWrite(reg::PREFILTER_CAP, static_cast<uint16_t>(band.prefilter_cap));
+    core_.busWrite(reg::OUTPUT_FIRST_ROW, static_cast<uint16_t>(band.output_first_row));
+    core_.busWrite(reg::OUTPUT_ROWS, static_cast<uint16_t>(band.output_rows));
+    core_.busWrite(reg::RESULT_WORDS, static_cast<uint16_t>(band.result_words));
+    const std::pair<uint32_t, uint32_t> bases[] = {{reg::LEFT_BASE_LO, band.left_base},
+                                                   {reg::RIGHT_BASE_LO, band.right_base},
+                                                   {reg::RESULT_BASE_LO, band.result_base}};
+    for (const auto& b : bases) {
+      core_.busWrite(b.first, static_cast<uint16_t>(b.second & 0xFFFF));
+      core_.busWrite(b.first + 1, static_cast<uint16_t>(b.second >> 16));
+    }
+    core_.busWrite(reg::CONTROL, bits::CONTROL_START);
+    // The longest band: 7000 rows of 640 pixels at 8 passes is well under 2^32 cycles.
+    core_.runWhileBusy(uint64_t(1) << 32);
+    CoreRun r;
+    const uint16_t status = core_.busRead(reg::STATUS);
+    r.error = (status & bits::STATUS_ERROR) ? static_cast<uint16_t>((status >> bits::STATUS_ERROR_CODE_SHIFT) & 0xFF)
+                                            : static_cast<uint16_t>(error::NONE);
+    r.checksum = core_.busRead(reg::RESULT_CHECKSUM_LO) | (uint32_t(core_.busRead(reg::RESULT_CHECKSUM_HI)) << 16);
+    r.cycles = core_.busRead(reg::CYCLES_LO) | (uint32_t(core_.busRead(reg::CYCLES_HI)) << 16);
+    core_.busWrite(reg::CONTROL, bits::CONTROL_IRQ_ACK);
+    return r;
+  }
+
+ private:
+  VerilatedSadCore core_;
+};
+
+}  // namespace
+
+Status parseCoreKind(const std::string& name, CoreKind* kind) {
+  if (name == "model") {
+    *kind = CoreKind::kModel;
+  } else if (name == "verilator") {
+    *kind = CoreKind::kVerilator;
+  } else {
+    return Status::Error("core '" + name + "': use model or verilator");
+  }
+  return Status::Ok();
+}
+
+const char* toString(CoreKind kind) { return kind == CoreKind::kModel ? "model" : "verilator"; }
+
+std::unique_ptr<SadCore> makeSadCore(CoreKind kind, uint16_t* sram) {
+  if (kind == CoreKind::kVerilator) return std::unique_ptr<SadCore>(new RtlCore(sram));
+  return std::unique_ptr<SadCore>(new ModelCore(sram));
+}
+
+}  // namespace fpga
+}  // namespace embedded_stereo

@@ -1,0 +1,50 @@
+// hw/rtl/stereo_sad_core.v under Verilator: the Verilated core clocked a logic cycle at a time,
+// its SRAM ports served by SramControllerModel on the device's SRAM words, its register port
+// driven as the M6's 16-bit CPU bus drives it (an access every timing.cpu_bus_word_ns, the
+// logic clock running meanwhile). The co-simulation tests drive it register by register; the
+// emulator's `verilator` core (sad_core.h) runs bands through it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "sram_controller_model.h"
+
+class Vstereo_sad_core;
+class VerilatedContext;
+
+namespace embedded_stereo {
+namespace fpga {
+
+class VerilatedSadCore {
+ public:
+  explicit VerilatedSadCore(uint16_t* sram);
+  ~VerilatedSadCore();
+  VerilatedSadCore(const VerilatedSadCore&) = delete;
+  VerilatedSadCore& operator=(const VerilatedSadCore&) = delete;
+
+  // Power-up reset: every register as after configuration of the FPGA.
+  void powerUp();
+  // One bus access each (the clock runs for its duration).
+  void busWrite(uint32_t offset, uint16_t value);
+  uint16_t busRead(uint32_t offset);
+  // The interrupt line.
+  bool interrupt() const;
+  // Clocks the core until STATUS.BUSY clears or `max_cycles` pass; the cycles clocked.
+  uint64_t runWhileBusy(uint64_t max_cycles);
+  // Logic cycles since power-up, and how many of them the bus took.
+  uint64_t cycles() const { return cycles_; }
+  uint64_t busCycles() const { return bus_cycles_; }
+
+ private:
+  void tick();  // one logic clock cycle
+
+  std::unique_ptr<VerilatedContext> context_;
+  std::unique_ptr<Vstereo_sad_core> top_;
+  SramControllerModel memory_;
+  uint64_t cycles_ = 0, bus_cycles_ = 0;
+  int bus_phase_ = 0;  // thousandths of a logic cycle left over from the last bus access
+};
+
+}  // namespace fpga
+}  // namespace embedded_stereo
