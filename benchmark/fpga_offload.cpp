@@ -143,7 +143,7 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
                 100.0 * host_ms / one_ms, driving_ms, 100.0 * driving_ms / one_ms, median(convert));
     // The same frame once through the RTL core under Verilator: its own cycle count (CYCLES).
     FpgaBackend rtl;
-    s = rtl.initialize({{"device", "verilator"}, {"fallback", "none"}, {"device_timeout", "600"}});
+    s = rtl.initialize({{"device", "verilator"}, {"fallback", "none"}, {"device_timeout", "60"}});
     if (s.ok()) s = rtl.configure(o);
     if (s.ok()) s = rtl.compute(left, right, &fpga_evidence);
     if (s.ok() && fpga_evidence.backend != "fpga") s = Status::Error("the frame was not from the device");

@@ -26,7 +26,7 @@ limits:
   max_range: 128           # disparities searched per pixel
   min_min_disparity: -128
   max_max_disparity: 255
-  parallel_disparities: 8  # SAD lanes: disparities costed per logic cycle (what fits the S3E500, docs/fpga_core.md)
+  parallel_disparities: 4  # SAD lanes: disparities costed per logic cycle (what fits the S3E500, docs/fpga_core.md)
   prefilters: [none, xsobel]
 
 # The timing model: the cycles of the RTL core (hw/rtl/stereo_sad_core.v), which runs a band
@@ -41,9 +41,9 @@ timing:
   sram_clock_hz: 80000000      # MEMCLK, highest stable setting of the first PCB (thesis Table 2-4)
   sram_batch: 12               # requests batched per read/write switch (thesis eq. 2.1, Table 2-2)
   cpu_bus_word_ns: 37          # one 16-bit CPU bus access, four PXA255 memory clocks (thesis 2.4.2)
-  start_cycles: 6              # START to the first sweep: register read-in and the band checks
+  start_cycles: 5              # START to the first sweep: register read-in and the band checks
   sweep_overhead_cycles: 8     # per sweep beyond a cycle a column: first SRAM answer, the column past the edge
-  pass_overhead_cycles: 27     # per pass beyond a cycle a column: shift-register fill, lanes, selector chain, right-view tree
+  pass_overhead_cycles: 18     # per pass beyond a cycle a column: shift-register fill, lanes, selector chain, right-view tree
   write_overhead_cycles: 3     # per result row beyond the SRAM's words: pipeline and phase change
 
 # Registers: offsets in 16-bit words from the start of the device region. access: ro (the

@@ -1,5 +1,7 @@
 // Fletcher-32 of the result words in address order, one or two words a cycle (the writer's
-// port): sum1 += w, sum2 += sum1 modulo 65535, as src/backends/fpga/fletcher32.h.
+// port): sum1 += w, sum2 += sum1 modulo 65535, as src/backends/fpga/fletcher32.h. The sums are
+// kept in ones' complement (an add with end-around carry is an add modulo 65535 that may leave
+// 0xFFFF for 0); `value` shows them as the model does, 0 .. 65534.
 `default_nettype none
 module fletcher32_unit (
   input  wire        clk,
@@ -11,18 +13,17 @@ module fletcher32_unit (
   output wire [31:0] value
 );
   reg [15:0] sum1, sum2;
-  // x modulo 65535 for x < 4 * 65536: 65536 = 1 (mod 65535).
-  function [15:0] mod65535(input [17:0] x);
-    reg [16:0] folded;
+  function [15:0] add65535(input [15:0] a, input [15:0] b);
+    reg [16:0] s;
     begin
-      folded = {1'b0, x[15:0]} + {15'd0, x[17:16]};
-      mod65535 = folded >= 17'd65535 ? folded[15:0] - 16'd65535 : folded[15:0];
+      s = {1'b0, a} + {1'b0, b};
+      add65535 = s[15:0] + {15'd0, s[16]};
     end
   endfunction
-  wire [15:0] a = mod65535({2'b00, sum1} + {2'b00, word0});
-  wire [15:0] b = mod65535({2'b00, a} + {2'b00, word1});
-  wire [15:0] s2a = mod65535({2'b00, sum2} + {2'b00, a});
-  wire [15:0] s2b = mod65535({2'b00, s2a} + {2'b00, b});
+  wire [15:0] a = add65535(sum1, word0);
+  wire [15:0] b = add65535(a, word1);
+  wire [15:0] s2a = add65535(sum2, a);
+  wire [15:0] s2b = add65535(s2a, b);
   always @(posedge clk) begin
     if (clear) begin
       sum1 <= 16'd0;
@@ -32,6 +33,6 @@ module fletcher32_unit (
       sum2 <= two ? s2b : s2a;
     end
   end
-  assign value = {sum2, sum1};
+  assign value = {sum2 == 16'hFFFF ? 16'd0 : sum2, sum1 == 16'hFFFF ? 16'd0 : sum1};
 endmodule
 `default_nettype wire

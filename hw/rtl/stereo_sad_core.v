@@ -98,10 +98,10 @@ module stereo_sad_core (
   wire signed [CB-1:0] radius_s = {{(CB-3){1'b0}}, radius};
   localparam integer LANE_BITS = $clog2(LANES);    // LANES is a power of two
   /* verilator lint_off UNUSEDSIGNAL */
-  function [6:0] lane_base_of(input [4:0] pass);
+  function [6:0] lane_base_of(input [5:0] pass);
     reg [11:0] wide;
     begin
-      wide = {7'd0, pass} << LANE_BITS;
+      wide = {6'd0, pass} << LANE_BITS;
       lane_base_of = wide[6:0];
     end
   endfunction
@@ -114,7 +114,7 @@ module stereo_sad_core (
   /* verilator lint_off UNUSEDSIGNAL */
   wire [8:0]  range_up = {1'b0, range} + LANES9 - 9'd1;
   wire [8:0]  passes_wide = range_up >> LANE_BITS;
-  wire [4:0]  passes = passes_wide[4:0];          // at most 128 / 8
+  wire [5:0]  passes = passes_wide[5:0];          // at most 128 / 4
   /* verilator lint_on UNUSEDSIGNAL */
   wire [9:0]  pairs = width[10:1] + {9'd0, width[0]};
 
@@ -125,7 +125,7 @@ module stereo_sad_core (
   reg [1:0]  check_wait;
   reg [15:0] sweep_index;      // sweeps done this run
   reg [15:0] row_index;        // result row
-  reg [4:0]  pass_index;
+  reg [5:0]  pass_index;
   reg        phase_start;      // first cycle of a sweep, pass or write phase
   wire       sweep_done, pass_done, write_done;
   wire [15:0] fill_sweeps = {12'd0, window} + 16'd2;
@@ -213,8 +213,8 @@ module stereo_sad_core (
   endfunction
   /* verilator lint_on UNUSEDSIGNAL */
   wire [10:0] c_write = win_column[1];
-  wire at_left_edge = c_write == 11'd0;
-  wire at_right_edge = c_write == width - 11'd1;
+  reg at_left_edge, at_right_edge;          // c_write is the row's first or last column
+  wire [10:0] last_column = width - 11'd1;
   wire write_column = sweep_advance && win_valid[1] && c_write < width;
   assign sweep_done = write_column && at_right_edge;
 
@@ -251,6 +251,12 @@ module stereo_sad_core (
   // Pixel x = c - r has a result when r <= x <= W-1-r; disparity index k of it is a candidate
   // when its right column x - dmin - k is one too (and k < RANGE).
   wire signed [CB-1:0] p2_x = p2_c - radius_s;
+  // lane 0's right column against its bounds, shared by the lanes (lane i's is i less)
+  wire signed [CB-1:0] right_low = p2_x - dmin - $signed({5'd0, lane_base}) - radius_s;
+  wire signed [CB-1:0] right_high = width_s - 1 - radius_s - (p2_x - dmin - $signed({5'd0, lane_base}));
+  reg  [LANES-1:0]     lane_searched;         // lane i's index k0 + i < RANGE, set per pass
+  integer q;
+  always @(posedge clk) for (q = 0; q < LANES; q = q + 1) lane_searched[q] <= {1'b0, lane_base} + q[7:0] < {1'b0, range};
   wire signed [CB-1:0] window_s = {{(CB-4){1'b0}}, window};
   reg  [3:0]           history_pointer;       // where column p3_c's sum goes in the lanes' history
   always @(posedge clk) if (pass_run) history_pointer <= history_pointer + 4'd1;
@@ -298,9 +304,9 @@ module stereo_sad_core (
       end
       wire [4:0] signs = ones16(negative);
       wire [11:0] column = (p2_left_in && right_valid) ? {1'b0, sum8[0]} + {1'b0, sum8[1]} + {7'd0, signs} : 12'd0;
-      wire signed [CB-1:0] xr = p2_x - dmin - $signed({5'd0, lane_base}) - $signed({4'd0, LANE});
-      wire searched = {1'b0, lane_base} + LANE < {1'b0, range};
-      wire candidate = p2_pixel && xr >= radius_s && xr <= width_s - 1 - radius_s && searched;
+      // the right column x - dmin - k0 - i must lie in [r, W-1-r]: against the lane's offset i
+      wire candidate = p2_pixel && right_low >= $signed({4'd0, LANE}) &&
+                       right_high + $signed({4'd0, LANE}) >= 0 && lane_searched[g];
       // window sum: the column entering minus the one leaving `window` columns before
       reg  [11:0] p3_column;
       reg         p3_candidate;
@@ -362,7 +368,9 @@ module stereo_sad_core (
   wire [96*(LANES+1)-1:0] chain_state;
   wire [11*(LANES+1)-1:0] chain_x;
   wire [LANES:0]          chain_valid;
-  assign chain_state[95:0] = pass_index == 5'd0 ? INITIAL_STATE : (p4_x[0] ? state_q_odd : state_q_even);
+  reg first_pass;                        // pass_index == 0, registered off the selector's path
+  always @(posedge clk) first_pass <= pass_index == 6'd0;
+  assign chain_state[95:0] = first_pass ? INITIAL_STATE : (p4_x[0] ? state_q_odd : state_q_even);
   assign chain_x[10:0] = p4_x;
   assign chain_valid[0] = p4_pixel;
   generate
@@ -381,7 +389,7 @@ module stereo_sad_core (
         assign cost_now = delayed[16*g-1 -: 16];
       end
       selector_stage stage (
-        .clk(clk), .feed({1'b0, lane_base} + LANE < {1'b0, range}), .index1({1'b0, lane_base} + LANE + 8'd1),
+        .clk(clk), .feed(lane_searched[g]), .index1({1'b0, lane_base} + LANE + 8'd1),
         .cost(cost_now), .state_in(chain_state[96 * g +: 96]), .x_in(chain_x[11 * g +: 11]),
         .valid_in(chain_valid[g]), .state_out(chain_state[96 * (g + 1) +: 96]),
         .x_out(chain_x[11 * (g + 1) +: 11]), .valid_out(chain_valid[g + 1]));
@@ -689,13 +697,13 @@ module stereo_sad_core (
               phase <= S_SWEEP;
             end else begin
               phase <= S_PASS;
-              pass_index <= 5'd0;
+              pass_index <= 6'd0;
             end
           end
           S_PASS: if (pass_done) begin
             phase_start <= 1'b1;
-            if (pass_index + 5'd1 < passes) begin
-              pass_index <= pass_index + 5'd1;
+            if (pass_index + 6'd1 < passes) begin
+              pass_index <= pass_index + 6'd1;
             end else begin
               phase <= S_WRITE;
             end
@@ -786,6 +794,8 @@ module stereo_sad_core (
           win_valid <= {win_valid[0], s1_valid};
           win_column[0] <= s1_column;
           win_column[1] <= win_column[0];
+          at_left_edge <= win_column[0] == 11'd0;
+          at_right_edge <= win_column[0] == last_column;
         end
         if (!pass_run || pass_done) pass_step <= 12'd0;
         else pass_step <= pass_step + 12'd1;

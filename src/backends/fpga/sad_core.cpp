@@ -51,7 +51,7 @@ class RtlCore : public SadCore {
       core_.busWrite(b.first + 1, static_cast<uint16_t>(b.second >> 16));
     }
     core_.busWrite(reg::CONTROL, bits::CONTROL_START);
-    // The longest band: 7000 rows of 640 pixels at 8 passes is well under 2^32 cycles.
+    // The longest band (7000 rows of 640 pixels, 32 passes a row) is well under 2^32 cycles.
     core_.runWhileBusy(uint64_t(1) << 32);
     CoreRun r;
     const uint16_t status = core_.busRead(reg::STATUS);
