@@ -61,6 +61,7 @@ registers:
       - {name: RIGHT_VIEW, bit: 2, description: "right-view disparity in result word 1"}
       - {name: SECOND_BEST, bit: 3, description: "second best outside best +-1 in result words 0 and 3"}
       - {name: NEIGHBOUR_COSTS, bit: 4, description: "costs at best-1 and best+1 in result words 4 and 5 (RESULT_WORDS 6)"}
+      - {name: COST_FLAGS, bit: 7, description: "the minimum-SAD thresholds COST_LOW and COST_HIGH: flags in result word 1"}
       - {name: CAMERA_LEFT, bit: 5, description: "a camera interface for the left camera (registers CAMERA_*); clear: none"}
       - {name: CAMERA_RIGHT, bit: 6, description: "a camera interface for the right camera; stereo capture needs both bits"}
   - {name: LIMIT_MAX_WIDTH, offset: 0x03, access: ro, description: "widest input row, pixels (limits.max_width)"}
@@ -113,6 +114,8 @@ registers:
   - {name: RUNS_FAILED, offset: 0x25, access: ro, description: "runs ended with ERROR since power-up (wraps)"}
   - {name: RESETS, offset: 0x26, access: ro, description: "RESET commands taken since power-up (wraps)"}
   - {name: SCRATCH, offset: 0x27, access: rw, description: "free for the host (tests)"}
+  - {name: COST_LOW, offset: 0x28, access: rw, description: "minimum-SAD threshold (thesis 6.5.2): result word 1's BELOW_LOW flags a best SAD below it (0: never)"}
+  - {name: COST_HIGH, offset: 0x29, access: rw, description: "minimum-SAD threshold: ABOVE_HIGH flags a best SAD above it (0xFFFF: never)"}
 
   # The camera interfaces (thesis 2.6: both cameras wired to the FPGA, which listens to their
   # PCLK, HSYNC, VSYNC and Y0-Y7): a block of its own beside the core. It writes each pair of
@@ -199,6 +202,8 @@ memory:
       word: 1
       fields:
         - {name: RIGHT_INDEX, bit: 0, width: 8, description: "1 + (right-view disparity at right column x - MIN_DISPARITY); 0: none"}
+        - {name: BELOW_LOW, bit: 8, description: "pixel x's best SAD is below COST_LOW (0 without a best)"}
+        - {name: ABOVE_HIGH, bit: 9, description: "pixel x's best SAD is above COST_HIGH (0 without a best)"}
     - {name: BEST_COST, word: 2, description: "SAD of the best match (no_cost: none)"}
     - {name: SECOND_COST, word: 3, description: "SAD of the second best outside best +-1"}
     - {name: COST_MINUS, word: 4, description: "SAD at best - 1 (no_cost: not searched or no candidate); RESULT_WORDS 6 only"}

@@ -17,7 +17,8 @@
 //              takes the costs of one right column a cycle; their states wait in block RAM
 //              between passes;
 //   write   -> the row's RESULT_WORDS planes from those block RAMs to SRAM in address order, two
-//              words a cycle as fast as the SRAM takes them, through the Fletcher-32 unit.
+//              words a cycle as fast as the SRAM takes them, through the Fletcher-32 unit; word 1
+//              carries the minimum-SAD flags (the best cost against COST_LOW and COST_HIGH).
 `default_nettype none
 module stereo_sad_core (
   input  wire        clk,
@@ -65,6 +66,7 @@ module stereo_sad_core (
   reg [15:0] r_frame_id, r_result_frame_id, r_width, r_height, r_stride, r_window, r_min_disparity;
   reg [15:0] r_range, r_prefilter, r_prefilter_cap, r_first_row, r_rows, r_result_words, r_scratch;
   reg [15:0] r_left_lo, r_left_hi, r_right_lo, r_right_hi, r_result_lo, r_result_hi;
+  reg [15:0] r_cost_low, r_cost_high;
   reg [15:0] r_runs_done, r_runs_failed, r_resets;
   reg [31:0] r_checksum, r_cycles;
   reg        irq_enable, st_busy, st_done, st_error, st_irq;
@@ -74,7 +76,7 @@ module stereo_sad_core (
 
   // The run's copy of the registers, latched at START.
   reg [15:0] w_width, w_height, w_stride, w_window, w_min_disparity, w_range, w_prefilter, w_cap;
-  reg [15:0] w_first_row, w_rows, w_result_words, w_frame_id;
+  reg [15:0] w_first_row, w_rows, w_result_words, w_frame_id, w_cost_low, w_cost_high;
   reg [31:0] w_left, w_right, w_result;
   wire [7:0] check_code;
   band_check #(.MAX_WIDTH(MAX_WIDTH), .MAX_WINDOW(MAX_WINDOW), .MAX_RANGE(MAX_RANGE),
@@ -514,11 +516,16 @@ module stereo_sad_core (
     .two(out_two), .word0(out_data[15:0]), .word1(out_data[31:16]), .value(checksum_value));
 
   /* verilator lint_off UNUSEDSIGNAL */
-  function [15:0] result_word(input [2:0] plane, input [95:0] s, input [23:0] rv, input pixel);
+  // Word `plane` of a pixel from its selector state `s` and the right-view state `rv` of the
+  // same column; word 1 carries the minimum-SAD flags of the pixel's best cost too.
+  function [15:0] result_word(input [2:0] plane, input [95:0] s, input [23:0] rv, input pixel,
+                              input [15:0] low, input [15:0] high);
+    reg has_best;
     begin
+      has_best = pixel && s[7:0] != 8'd0;
       case (plane)
         3'd0: result_word = pixel ? s[15:0] : 16'd0;                 // {second1, best1}
-        3'd1: result_word = {8'd0, rv[7:0]};                          // right-view 1 + index
+        3'd1: result_word = {6'd0, has_best && s[31:16] > high, has_best && s[31:16] < low, rv[7:0]};
         3'd2: result_word = pixel ? s[31:16] : NONE;
         3'd3: result_word = pixel ? s[47:32] : NONE;
         3'd4: result_word = pixel ? s[63:48] : NONE;
@@ -609,7 +616,7 @@ module stereo_sad_core (
       r_prefilter <= 16'd0; r_prefilter_cap <= 16'd0; r_first_row <= 16'd0; r_rows <= 16'd0;
       r_result_words <= 16'd0; r_scratch <= 16'd0;
       r_left_lo <= 16'd0; r_left_hi <= 16'd0; r_right_lo <= 16'd0; r_right_hi <= 16'd0;
-      r_result_lo <= 16'd0; r_result_hi <= 16'd0;
+      r_result_lo <= 16'd0; r_result_hi <= 16'd0; r_cost_low <= 16'd0; r_cost_high <= 16'd0;
       r_runs_done <= 16'd0; r_runs_failed <= 16'd0; r_resets <= 16'd0;
       r_checksum <= 32'd0; r_cycles <= 32'd0;
       pending <= 5'd0; discard <= 5'd0; answer_right <= 1'b0;
@@ -639,6 +646,8 @@ module stereo_sad_core (
           ES_REG_RESULT_BASE_LO: r_result_lo <= bus_write_data;
           ES_REG_RESULT_BASE_HI: r_result_hi <= bus_write_data;
           ES_REG_SCRATCH: r_scratch <= bus_write_data;
+          ES_REG_COST_LOW: r_cost_low <= bus_write_data;
+          ES_REG_COST_HIGH: r_cost_high <= bus_write_data;
           default: begin
           end
         endcase
@@ -662,6 +671,7 @@ module stereo_sad_core (
         w_min_disparity <= r_min_disparity; w_range <= r_range; w_prefilter <= r_prefilter;
         w_cap <= r_prefilter_cap; w_first_row <= r_first_row; w_rows <= r_rows;
         w_result_words <= r_result_words; w_frame_id <= r_frame_id;
+        w_cost_low <= r_cost_low; w_cost_high <= r_cost_high;
         w_left <= {r_left_hi, r_left_lo}; w_right <= {r_right_hi, r_right_lo};
         w_result <= {r_result_hi, r_result_lo};
         phase <= S_CHECK;
@@ -816,8 +826,8 @@ module stereo_sad_core (
           out_valid <= a_valid;
           if (a_valid) begin
             out_two <= a_x1 < width;
-            out_data <= {result_word(a_plane, state_q_odd, right_q_odd, a_pixel1),
-                         result_word(a_plane, state_q_even, right_q_even, a_pixel0)};
+            out_data <= {result_word(a_plane, state_q_odd, right_q_odd, a_pixel1, w_cost_low, w_cost_high),
+                         result_word(a_plane, state_q_even, right_q_even, a_pixel0, w_cost_low, w_cost_high)};
             out_address <= next_address;
             next_address <= next_address + (a_x1 < width ? 19'd2 : 19'd1);
           end
@@ -837,7 +847,8 @@ module stereo_sad_core (
                                               16'd1 << ES_CAPABILITIES_PREFILTER_XSOBEL_BIT |
                                               16'd1 << ES_CAPABILITIES_RIGHT_VIEW_BIT |
                                               16'd1 << ES_CAPABILITIES_SECOND_BEST_BIT |
-                                              16'd1 << ES_CAPABILITIES_NEIGHBOUR_COSTS_BIT;
+                                              16'd1 << ES_CAPABILITIES_NEIGHBOUR_COSTS_BIT |
+                                              16'd1 << ES_CAPABILITIES_COST_FLAGS_BIT;
         ES_REG_LIMIT_MAX_WIDTH: bus_read_data <= MAX_WIDTH16;
         ES_REG_LIMIT_MAX_RANGE: bus_read_data <= MAX_RANGE16;
         ES_REG_LIMIT_WINDOWS: bus_read_data <= windows_mask(MAX_WINDOW);
@@ -871,6 +882,8 @@ module stereo_sad_core (
         ES_REG_RUNS_FAILED: bus_read_data <= r_runs_failed;
         ES_REG_RESETS: bus_read_data <= r_resets;
         ES_REG_SCRATCH: bus_read_data <= r_scratch;
+        ES_REG_COST_LOW: bus_read_data <= r_cost_low;
+        ES_REG_COST_HIGH: bus_read_data <= r_cost_high;
         default: bus_read_data <= 16'd0;   // the camera block answers its own registers
       endcase
     end

@@ -4,6 +4,7 @@
 // plan.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
 #include <numeric>
 #include <random>
@@ -127,6 +128,56 @@ TEST_F(FpgaDevice, WithoutNeighbourCostsWritesTheFirstFourWordsOfEachRow) {
   EXPECT_EQ(m_.read32(reg::RESULT_CHECKSUM_LO), sum.value());
   EXPECT_EQ(m_.sram[b.result_base + b.resultWords()], 0) << "nothing written past the results";
   EXPECT_LT(runTiming(b).bus_words, runTiming(band()).bus_words) << "fewer words on the bus";
+}
+
+// The minimum-SAD thresholds (thesis 6.6): result word 1 flags each pixel's best SAD below
+// COST_LOW or above COST_HIGH, beside the right-view index it carries; no flag without a best;
+// the defaults (0, 0xFFFF) flag nothing; the other words are unchanged.
+TEST_F(FpgaDevice, FlagsBestCostsOutsideTheThresholds) {
+  BandRegisters b = band();
+  fill(b);
+  ASSERT_EQ(start(b), WaitResult::kInterrupt);
+  const std::vector<uint16_t> plain(m_.sram + b.result_base, m_.sram + b.result_base + b.resultWords());
+  // thresholds at the quartiles of the best costs this band has
+  std::vector<uint16_t> costs;
+  for (int j = 0; j < b.output_rows; ++j) {
+    for (int x = 0; x < b.width; ++x) {
+      if (plain[result::wordOffset(j, result::INDICES, b.result_words, b.width, x)] & result::INDICES_BEST_INDEX) {
+        costs.push_back(plain[result::wordOffset(j, result::BEST_COST, b.result_words, b.width, x)]);
+      }
+    }
+  }
+  ASSERT_GT(costs.size(), 100u);
+  std::sort(costs.begin(), costs.end());
+  b.cost_low = costs[costs.size() / 4];
+  b.cost_high = costs[costs.size() * 3 / 4];
+  ASSERT_LT(b.cost_low, b.cost_high);
+  ASSERT_EQ(start(b, true, 0x44), WaitResult::kInterrupt);
+  int below = 0, above = 0;
+  for (int j = 0; j < b.output_rows; ++j) {
+    for (int x = 0; x < b.width; ++x) {
+      const auto at = [&](int k) { return result::wordOffset(j, k, b.result_words, b.width, x); };
+      const uint16_t right = m_.sram[b.result_base + at(result::RIGHT)];
+      const uint16_t cost = m_.sram[b.result_base + at(result::BEST_COST)];
+      const bool best = (m_.sram[b.result_base + at(result::INDICES)] & result::INDICES_BEST_INDEX) != 0;
+      EXPECT_EQ((right & result::RIGHT_BELOW_LOW) != 0, best && cost < b.cost_low) << "row " << j << " x " << x;
+      EXPECT_EQ((right & result::RIGHT_ABOVE_HIGH) != 0, best && cost > b.cost_high) << "row " << j << " x " << x;
+      EXPECT_EQ(right & result::RIGHT_RIGHT_INDEX, plain[at(result::RIGHT)]) << "the right view as without thresholds";
+      for (int k : {result::INDICES, result::BEST_COST, result::SECOND_COST, result::COST_MINUS, result::COST_PLUS}) {
+        EXPECT_EQ(m_.sram[b.result_base + at(k)], plain[at(k)]);
+      }
+      below += (right & result::RIGHT_BELOW_LOW) != 0;
+      above += (right & result::RIGHT_ABOVE_HIGH) != 0;
+    }
+  }
+  EXPECT_GT(below, 0);
+  EXPECT_GT(above, 0);
+  for (int j = 0, n = static_cast<int>(plain.size()); j < n; ++j) {
+    if ((j / b.width) % b.result_words == result::RIGHT) {
+      EXPECT_EQ(plain[j] & (result::RIGHT_BELOW_LOW | result::RIGHT_ABOVE_HIGH), 0) << "the defaults flag nothing";
+    }
+  }
+  EXPECT_TRUE(m_.read(reg::CAPABILITIES) & bits::CAPABILITIES_COST_FLAGS);
 }
 
 TEST_F(FpgaDevice, RefusesWhatItCannotDoWithTheErrorCode) {

@@ -40,7 +40,7 @@ class RtlCore : public ::testing::Test {
         {reg::MIN_DISPARITY, static_cast<uint16_t>(static_cast<int16_t>(b.min_disparity))},
         {reg::RANGE, b.range}, {reg::PREFILTER, b.prefilter}, {reg::PREFILTER_CAP, b.prefilter_cap},
         {reg::OUTPUT_FIRST_ROW, b.output_first_row}, {reg::OUTPUT_ROWS, b.output_rows},
-        {reg::RESULT_WORDS, b.result_words}};
+        {reg::RESULT_WORDS, b.result_words}, {reg::COST_LOW, b.cost_low}, {reg::COST_HIGH, b.cost_high}};
     for (const auto& v : values) core_.busWrite(v.first, static_cast<uint16_t>(v.second));
     for (const auto& base : {std::make_pair(reg::LEFT_BASE_LO, b.left_base), std::make_pair(reg::RIGHT_BASE_LO, b.right_base),
                              std::make_pair(reg::RESULT_BASE_LO, b.result_base)}) {
@@ -107,6 +107,9 @@ class RtlCore : public ::testing::Test {
     b.output_first_row = r + (*rng)() % (b.height - 2 * r);
     b.output_rows = 1 + (*rng)() % (b.height - r - b.output_first_row);
     b.result_words = (*rng)() % 2 ? result::kWordsPerPixel : result::kWordsWithoutNeighbourCosts;
+    // thresholds around the costs of these bands (about 32 a window pixel), or none
+    b.cost_low = (*rng)() % 3 ? static_cast<int>((*rng)() % (16 * b.window * b.window)) : 0;
+    b.cost_high = (*rng)() % 3 ? b.cost_low + static_cast<int>((*rng)() % (40 * b.window * b.window)) : 0xFFFF;
     b.left_base = 100 + (*rng)() % 1000;
     b.right_base = 40000 + (*rng)() % 1000;
     b.result_base = 90000 + (*rng)() % 1000;
@@ -117,7 +120,8 @@ class RtlCore : public ::testing::Test {
            " window " + std::to_string(b.window) + " disparities " + std::to_string(b.min_disparity) + "+" +
            std::to_string(b.range) + " prefilter " + std::to_string(b.prefilter) + " cap " +
            std::to_string(b.prefilter_cap) + " rows " + std::to_string(b.output_first_row) + "+" +
-           std::to_string(b.output_rows) + " words " + std::to_string(b.result_words);
+           std::to_string(b.output_rows) + " words " + std::to_string(b.result_words) + " thresholds " +
+           std::to_string(b.cost_low) + ".." + std::to_string(b.cost_high);
   }
 
   std::vector<uint16_t> rtl_sram_, model_sram_;

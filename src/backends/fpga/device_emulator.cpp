@@ -47,7 +47,7 @@ void DeviceEmulator::powerUp() {
                 (limits::kPrefilterNone ? bits::CAPABILITIES_PREFILTER_NONE : 0) |
                     (limits::kPrefilterXSobel ? bits::CAPABILITIES_PREFILTER_XSOBEL : 0) |
                     bits::CAPABILITIES_RIGHT_VIEW | bits::CAPABILITIES_SECOND_BEST |
-                    bits::CAPABILITIES_NEIGHBOUR_COSTS |
+                    bits::CAPABILITIES_NEIGHBOUR_COSTS | bits::CAPABILITIES_COST_FLAGS |
                     (camera_.present() ? bits::CAPABILITIES_CAMERA_LEFT | bits::CAPABILITIES_CAMERA_RIGHT : 0));
   memory_.write(reg::LIMIT_MAX_WIDTH, limits::kMaxWidth);
   memory_.write(reg::LIMIT_MAX_RANGE, limits::kMaxRange);

@@ -51,6 +51,7 @@ struct BandRegisters {
   int output_first_row = 0;  // band row of the first result row
   int output_rows = 0;       // result rows
   int result_words = result::kWordsPerPixel;  // per pixel: 6, or 4 without the neighbour costs
+  int cost_low = 0, cost_high = 0xFFFF;       // minimum-SAD thresholds (flags in result word 1)
   uint32_t left_base = 0, right_base = 0, result_base = 0;  // SRAM word addresses
 
   static BandRegisters read(const DeviceMemory& m) {
@@ -66,6 +67,8 @@ struct BandRegisters {
     b.output_first_row = m.read(reg::OUTPUT_FIRST_ROW);
     b.output_rows = m.read(reg::OUTPUT_ROWS);
     b.result_words = m.read(reg::RESULT_WORDS);
+    b.cost_low = m.read(reg::COST_LOW);
+    b.cost_high = m.read(reg::COST_HIGH);
     b.left_base = m.read32(reg::LEFT_BASE_LO);
     b.right_base = m.read32(reg::RIGHT_BASE_LO);
     b.result_base = m.read32(reg::RESULT_BASE_LO);
@@ -83,6 +86,8 @@ struct BandRegisters {
     m->write(reg::OUTPUT_FIRST_ROW, static_cast<uint16_t>(output_first_row));
     m->write(reg::OUTPUT_ROWS, static_cast<uint16_t>(output_rows));
     m->write(reg::RESULT_WORDS, static_cast<uint16_t>(result_words));
+    m->write(reg::COST_LOW, static_cast<uint16_t>(cost_low));
+    m->write(reg::COST_HIGH, static_cast<uint16_t>(cost_high));
     m->write32(reg::LEFT_BASE_LO, left_base);
     m->write32(reg::RIGHT_BASE_LO, right_base);
     m->write32(reg::RESULT_BASE_LO, result_base);

@@ -43,6 +43,8 @@ class RtlCore : public SadCore {
     core_.busWrite(reg::OUTPUT_FIRST_ROW, static_cast<uint16_t>(band.output_first_row));
     core_.busWrite(reg::OUTPUT_ROWS, static_cast<uint16_t>(band.output_rows));
     core_.busWrite(reg::RESULT_WORDS, static_cast<uint16_t>(band.result_words));
+    core_.busWrite(reg::COST_LOW, static_cast<uint16_t>(band.cost_low));
+    core_.busWrite(reg::COST_HIGH, static_cast<uint16_t>(band.cost_high));
     const std::pair<uint32_t, uint32_t> bases[] = {{reg::LEFT_BASE_LO, band.left_base},
                                                    {reg::RIGHT_BASE_LO, band.right_base},
                                                    {reg::RESULT_BASE_LO, band.result_base}};

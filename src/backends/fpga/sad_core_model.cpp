@@ -199,11 +199,14 @@ uint32_t runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch* s) {
         words[result::SECOND_COST] = static_cast<uint16_t>(selector.second_cost);
         words[result::COST_MINUS] = static_cast<uint16_t>(selector.cost_minus);
         words[result::COST_PLUS] = static_cast<uint16_t>(selector.cost_plus);
+        // the minimum-SAD thresholds: two comparators on the best cost (thesis 6.6)
+        words[result::RIGHT] = static_cast<uint16_t>((selector.best_cost < b.cost_low ? result::RIGHT_BELOW_LOW : 0) |
+                                                     (selector.best_cost > b.cost_high ? result::RIGHT_ABOVE_HIGH : 0));
       }
     }
     for (int x = 0; x < W; ++x) {
       if (s->right_index[x] >= 0) {
-        s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel + result::RIGHT] =
+        s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel + result::RIGHT] |=
             static_cast<uint16_t>((s->right_index[x] + 1) << result::RIGHT_RIGHT_INDEX_SHIFT);
       }
     }

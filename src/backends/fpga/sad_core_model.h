@@ -14,6 +14,7 @@
 //                   with the state (best, its neighbours' costs, second best outside best
 //                   +-1): ties go to the smallest d;
 //   right view   -> comparators per right column x_r over cost(x_r + d, d), d in order;
+//   thresholds   -> the best cost against COST_LOW and COST_HIGH (flags in result word 1);
 //   writer       -> six result words a pixel (embedded_stereo/hw/fpga_interface.h), a row
 //                   at a time, and their Fletcher-32.
 #pragma once
