@@ -122,7 +122,7 @@ TEST(FpgaSource, RefusesWhatTheInterfacesCannotDoAndReportsFaults) {
   StereoSourceOptions o = fpgaOptions("model");
   o.max_skew = 0;
   EXPECT_TRUE(contains(makeFpgaStereoSource(o, &source), "max_skew")) ;
-  EXPECT_TRUE(contains(makeFpgaStereoSource(fpgaOptions("usb:0"), &source), "use uio:/dev/uioN, shm:NAME or model"));
+  EXPECT_TRUE(contains(makeFpgaStereoSource(fpgaOptions("usb:0"), &source), "use uio:/dev/uioN, shm:NAME, model or verilator"));
 
   ASSERT_TRUE(makeFpgaStereoSource(fpgaOptions("model:cameras:none"), &source).ok());
   s = source->open();
