@@ -9,6 +9,7 @@
 #include <string>
 
 #include "../support/test_data.h"
+#include "fpga_evidence_checks.h"
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/backends/fpga_backend.h"
 #include "embedded_stereo/core/grey_image.h"
@@ -18,54 +19,11 @@
 namespace embedded_stereo {
 namespace {
 
-// A textured pair with a shift, a slanted band and noise, so that every rule (ties, second
-// best, borders, right view) is exercised.
-void makePair(int width, int height, int shift, unsigned seed, cv::Mat* left, cv::Mat* right) {
-  *left = testing_support::randomImage(height, width, CV_8UC1, seed);
-  cv::GaussianBlur(*left, *left, cv::Size(3, 3), 0.8);
-  *right = cv::Mat(height, width, CV_8UC1);
-  std::mt19937 rng(seed + 1);
-  for (int y = 0; y < height; ++y) {
-    const int s = shift + (y * 3) / std::max(height, 1);
-    for (int x = 0; x < width; ++x) {
-      const int xs = std::min(std::max(x + s, 0), width - 1);
-      right->at<uint8_t>(y, x) = static_cast<uint8_t>(std::min(255, left->at<uint8_t>(y, xs) + int(rng() % 3)));
-    }
-  }
-}
-
 std::string describe(const MatcherOptions& o, const cv::Size& size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height) + " window " +
          std::to_string(o.window_size) + " range " + std::to_string(o.min_disparity) + "+" +
          std::to_string(o.disparity_range) + " prefilter " + toString(o.prefilter) + " cap " +
          std::to_string(o.prefilter_cap) + " subpixel " + toString(o.subpixel);
-}
-
-void expectSameEvidence(const MatchingEvidence& fpga, const MatchingEvidence& cpu, const std::string& what) {
-  const std::pair<const char*, std::pair<const cv::Mat*, const cv::Mat*>> planes[] = {
-      {"disparity", {&fpga.disparity, &cpu.disparity}},
-      {"best_disparity", {&fpga.best_disparity, &cpu.best_disparity}},
-      {"best_cost", {&fpga.best_cost, &cpu.best_cost}},
-      {"second_disparity", {&fpga.second_disparity, &cpu.second_disparity}},
-      {"second_cost", {&fpga.second_cost, &cpu.second_cost}},
-      {"right_disparity", {&fpga.right_disparity, &cpu.right_disparity}}};
-  for (const auto& p : planes) {
-    const cv::Mat& a = *p.second.first;
-    const cv::Mat& b = *p.second.second;
-    ASSERT_EQ(a.size(), b.size()) << what << ": " << p.first;
-    ASSERT_EQ(a.type(), b.type()) << what << ": " << p.first;
-    cv::Mat differ;
-    cv::compare(a, b, differ, cv::CMP_NE);
-    const int n = cv::countNonZero(differ);
-    if (n > 0) {
-      cv::Point at;
-      cv::minMaxLoc(differ, nullptr, nullptr, nullptr, &at);
-      ADD_FAILURE() << what << ": " << p.first << " differs at " << n << " pixels, first at " << at;
-    }
-  }
-  EXPECT_EQ(fpga.min_disparity, cpu.min_disparity);
-  EXPECT_EQ(fpga.disparity_range, cpu.disparity_range);
-  EXPECT_EQ(fpga.subpixel, cpu.subpixel);
 }
 
 // Matches with both backends and compares; the FPGA frame must come from the device.

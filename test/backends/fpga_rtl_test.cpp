@@ -17,6 +17,7 @@
 #include "embedded_stereo/backends/fpga_backend.h"
 #include "embedded_stereo/core/grey_image.h"
 #include "fpga_emulator_process.h"
+#include "fpga_evidence_checks.h"
 #include "../../src/backends/fpga/device_emulator.h"
 #include "../../src/backends/fpga/fpga_driver.h"
 #include "../../src/backends/fpga/sad_core_model.h"
@@ -35,18 +36,7 @@ class RtlCore : public ::testing::Test {
 
   void writeBand(const BandRegisters& b, uint16_t frame_id) {
     core_.busWrite(reg::FRAME_ID, frame_id);
-    const std::pair<uint32_t, int> values[] = {
-        {reg::WIDTH, b.width}, {reg::HEIGHT, b.height}, {reg::STRIDE, b.stride}, {reg::WINDOW, b.window},
-        {reg::MIN_DISPARITY, static_cast<uint16_t>(static_cast<int16_t>(b.min_disparity))},
-        {reg::RANGE, b.range}, {reg::PREFILTER, b.prefilter}, {reg::PREFILTER_CAP, b.prefilter_cap},
-        {reg::OUTPUT_FIRST_ROW, b.output_first_row}, {reg::OUTPUT_ROWS, b.output_rows},
-        {reg::RESULT_WORDS, b.result_words}, {reg::COST_LOW, b.cost_low}, {reg::COST_HIGH, b.cost_high}};
-    for (const auto& v : values) core_.busWrite(v.first, static_cast<uint16_t>(v.second));
-    for (const auto& base : {std::make_pair(reg::LEFT_BASE_LO, b.left_base), std::make_pair(reg::RIGHT_BASE_LO, b.right_base),
-                             std::make_pair(reg::RESULT_BASE_LO, b.result_base)}) {
-      core_.busWrite(base.first, static_cast<uint16_t>(base.second & 0xFFFF));
-      core_.busWrite(base.first + 1, static_cast<uint16_t>(base.second >> 16));
-    }
+    for (const BandRegisters::RegisterValue& r : b.registerValues()) core_.busWrite(r.first, r.second);
   }
   uint32_t read32(uint32_t lo) { return core_.busRead(lo) | (static_cast<uint32_t>(core_.busRead(lo + 1)) << 16); }
 
@@ -290,19 +280,6 @@ TEST_F(RtlCore, ResetAbortsARunAndTheNextIsExact) {
 
 // --- the RTL behind the FPGA backend, against the CPU backend ---
 
-void makePair(int width, int height, int shift, unsigned seed, cv::Mat* left, cv::Mat* right) {
-  *left = testing_support::randomImage(height, width, CV_8UC1, seed);
-  cv::GaussianBlur(*left, *left, cv::Size(3, 3), 0.8);
-  *right = cv::Mat(height, width, CV_8UC1);
-  std::mt19937 rng(seed + 1);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const int xs = std::min(std::max(x + shift + y * 3 / height, 0), width - 1);
-      right->at<uint8_t>(y, x) = static_cast<uint8_t>(std::min(255, left->at<uint8_t>(y, xs) + int(rng() % 3)));
-    }
-  }
-}
-
 void expectEqualToCpu(const std::string& device, const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
                       const std::string& what) {
   FpgaBackend fpga;
@@ -315,14 +292,7 @@ void expectEqualToCpu(const std::string& device, const cv::Mat& left, const cv::
   ASSERT_TRUE(s.ok()) << what << ": " << s.message();
   EXPECT_EQ(a.backend, "fpga") << what;
   ASSERT_TRUE(cpu.compute(left, right, &b).ok()) << what;
-  const std::pair<const char*, std::pair<const cv::Mat*, const cv::Mat*>> planes[] = {
-      {"disparity", {&a.disparity, &b.disparity}},         {"best_disparity", {&a.best_disparity, &b.best_disparity}},
-      {"best_cost", {&a.best_cost, &b.best_cost}},         {"second_disparity", {&a.second_disparity, &b.second_disparity}},
-      {"second_cost", {&a.second_cost, &b.second_cost}},   {"right_disparity", {&a.right_disparity, &b.right_disparity}}};
-  for (const auto& p : planes) {
-    ASSERT_EQ(p.second.first->size(), p.second.second->size()) << what << ": " << p.first;
-    EXPECT_EQ(cv::norm(*p.second.first, *p.second.second, cv::NORM_INF), 0) << what << ": " << p.first;
-  }
+  expectSameEvidence(a, b, what);
 }
 
 TEST(RtlBackend, EqualsTheCpuBackendOnRandomPairs) {

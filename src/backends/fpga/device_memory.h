@@ -3,9 +3,11 @@
 // the generated embedded_stereo/hw/fpga_interface.h (hw/registers.yaml).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 
 #include "embedded_stereo/hw/fpga_interface.h"
 #include "fletcher32.h"
@@ -74,23 +76,24 @@ struct BandRegisters {
     b.result_base = m.read32(reg::RESULT_BASE_LO);
     return b;
   }
+  // The registers of the band as (offset, value), in the order a host writes them: write()
+  // stores them in the register region, the RTL core's bus (sad_core.cpp) replays them.
+  using RegisterValue = std::pair<uint32_t, uint16_t>;
+  std::array<RegisterValue, 19> registerValues() const {
+    auto u16 = [](int v) { return static_cast<uint16_t>(v); };
+    auto lo = [](uint32_t v) { return static_cast<uint16_t>(v & 0xFFFF); };
+    auto hi = [](uint32_t v) { return static_cast<uint16_t>(v >> 16); };
+    return {{{reg::WIDTH, u16(width)}, {reg::HEIGHT, u16(height)}, {reg::STRIDE, u16(stride)},
+             {reg::WINDOW, u16(window)}, {reg::MIN_DISPARITY, static_cast<uint16_t>(static_cast<int16_t>(min_disparity))},
+             {reg::RANGE, u16(range)}, {reg::PREFILTER, u16(prefilter)}, {reg::PREFILTER_CAP, u16(prefilter_cap)},
+             {reg::OUTPUT_FIRST_ROW, u16(output_first_row)}, {reg::OUTPUT_ROWS, u16(output_rows)},
+             {reg::RESULT_WORDS, u16(result_words)}, {reg::COST_LOW, u16(cost_low)}, {reg::COST_HIGH, u16(cost_high)},
+             {reg::LEFT_BASE_LO, lo(left_base)}, {reg::LEFT_BASE_HI, hi(left_base)},
+             {reg::RIGHT_BASE_LO, lo(right_base)}, {reg::RIGHT_BASE_HI, hi(right_base)},
+             {reg::RESULT_BASE_LO, lo(result_base)}, {reg::RESULT_BASE_HI, hi(result_base)}}};
+  }
   void write(DeviceMemory* m) const {
-    m->write(reg::WIDTH, static_cast<uint16_t>(width));
-    m->write(reg::HEIGHT, static_cast<uint16_t>(height));
-    m->write(reg::STRIDE, static_cast<uint16_t>(stride));
-    m->write(reg::WINDOW, static_cast<uint16_t>(window));
-    m->write(reg::MIN_DISPARITY, static_cast<uint16_t>(static_cast<int16_t>(min_disparity)));
-    m->write(reg::RANGE, static_cast<uint16_t>(range));
-    m->write(reg::PREFILTER, static_cast<uint16_t>(prefilter));
-    m->write(reg::PREFILTER_CAP, static_cast<uint16_t>(prefilter_cap));
-    m->write(reg::OUTPUT_FIRST_ROW, static_cast<uint16_t>(output_first_row));
-    m->write(reg::OUTPUT_ROWS, static_cast<uint16_t>(output_rows));
-    m->write(reg::RESULT_WORDS, static_cast<uint16_t>(result_words));
-    m->write(reg::COST_LOW, static_cast<uint16_t>(cost_low));
-    m->write(reg::COST_HIGH, static_cast<uint16_t>(cost_high));
-    m->write32(reg::LEFT_BASE_LO, left_base);
-    m->write32(reg::RIGHT_BASE_LO, right_base);
-    m->write32(reg::RESULT_BASE_LO, result_base);
+    for (const RegisterValue& r : registerValues()) m->write(r.first, r.second);
   }
   // Words of each input band and of the results.
   uint32_t inputWords() const { return static_cast<uint32_t>(stride) * height; }

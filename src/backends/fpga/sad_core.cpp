@@ -32,26 +32,7 @@ class RtlCore : public SadCore {
   explicit RtlCore(uint16_t* sram) : core_(sram) { core_.powerUp(); }
   CoreRun run(const BandRegisters& band, uint16_t frame_id) override {
     core_.busWrite(reg::FRAME_ID, frame_id);
-    core_.busWrite(reg::WIDTH, static_cast<uint16_t>(band.width));
-    core_.busWrite(reg::HEIGHT, static_cast<uint16_t>(band.height));
-    core_.busWrite(reg::STRIDE, static_cast<uint16_t>(band.stride));
-    core_.busWrite(reg::WINDOW, static_cast<uint16_t>(band.window));
-    core_.busWrite(reg::MIN_DISPARITY, static_cast<uint16_t>(static_cast<int16_t>(band.min_disparity)));
-    core_.busWrite(reg::RANGE, static_cast<uint16_t>(band.range));
-    core_.busWrite(reg::PREFILTER, static_cast<uint16_t>(band.prefilter));
-    core_.busWrite(reg::PREFILTER_CAP, static_cast<uint16_t>(band.prefilter_cap));
-    core_.busWrite(reg::OUTPUT_FIRST_ROW, static_cast<uint16_t>(band.output_first_row));
-    core_.busWrite(reg::OUTPUT_ROWS, static_cast<uint16_t>(band.output_rows));
-    core_.busWrite(reg::RESULT_WORDS, static_cast<uint16_t>(band.result_words));
-    core_.busWrite(reg::COST_LOW, static_cast<uint16_t>(band.cost_low));
-    core_.busWrite(reg::COST_HIGH, static_cast<uint16_t>(band.cost_high));
-    const std::pair<uint32_t, uint32_t> bases[] = {{reg::LEFT_BASE_LO, band.left_base},
-                                                   {reg::RIGHT_BASE_LO, band.right_base},
-                                                   {reg::RESULT_BASE_LO, band.result_base}};
-    for (const auto& b : bases) {
-      core_.busWrite(b.first, static_cast<uint16_t>(b.second & 0xFFFF));
-      core_.busWrite(b.first + 1, static_cast<uint16_t>(b.second >> 16));
-    }
+    for (const BandRegisters::RegisterValue& r : band.registerValues()) core_.busWrite(r.first, r.second);
     core_.busWrite(reg::CONTROL, bits::CONTROL_START);
     // The longest band (7000 rows of 640 pixels, 32 passes a row) is well under 2^32 cycles.
     core_.runWhileBusy(uint64_t(1) << 32);

@@ -25,7 +25,6 @@ void SramControllerModel::clockEdge(bool read_request, uint32_t read_address, bo
 }
 
 void SramControllerModel::sramCycle() {
-  ++sram_cycles_;
   const bool want_read = !reads_.empty(), want_write = !writes_.empty();
   if (!want_read && !want_write) return;
   // Stay in the direction while it has work and its batch is not full (or the other has none).

@@ -31,7 +31,6 @@ class SramControllerModel {
   // of one logic cycle.
   void clockEdge(bool read_request, uint32_t read_address, bool write_request, uint32_t write_address,
                  uint32_t write_data, bool write_two);
-  uint64_t sramCycles() const { return sram_cycles_; }
 
  private:
   struct Write { uint32_t address; uint16_t word; };
@@ -42,7 +41,7 @@ class SramControllerModel {
   std::deque<uint32_t> reads_;
   std::deque<Write> writes_;
   std::deque<Answer> answers_;
-  uint64_t cycle_ = 0, sram_cycles_ = 0;
+  uint64_t cycle_ = 0;
   int phase_ = 0;          // SRAM clock phase: 8 SRAM cycles every 5 logic cycles
   bool writing_ = false;   // direction of the SRAM bus
   int batch_ = 0;          // words served in this direction since the last turnaround

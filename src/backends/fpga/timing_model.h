@@ -12,15 +12,8 @@ namespace embedded_stereo {
 namespace fpga {
 
 struct RunTiming {
-  uint64_t sweeps = 0;          // input rows read into the line buffers (window + 1 + result rows)
-  uint64_t passes = 0;          // passes over a result row: ceil(range / parallel disparities)
-  uint64_t write_cycles = 0;    // per result row: its RESULT_WORDS planes at the SRAM's rate
-  uint64_t sram_words = 0;      // SRAM words read (both images, every sweep) and written (results)
-  uint64_t cycles = 0;          // logic cycles of the run (the CYCLES register)
-  double device_seconds = 0;    // cycles at the logic clock
-  uint64_t bus_words = 0;       // 16-bit CPU bus accesses: bands up, results down, registers
-  double bus_seconds = 0;
-  double seconds() const { return device_seconds + bus_seconds; }
+  uint64_t cycles = 0;     // logic cycles of the run (the CYCLES register)
+  uint64_t bus_words = 0;  // 16-bit CPU bus accesses: bands up, results down, registers
 };
 
 // Efficiency of the single-port SRAM when reads and writes are batched N at a time

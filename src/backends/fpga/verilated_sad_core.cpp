@@ -34,7 +34,6 @@ void VerilatedSadCore::tick() {
   memory_.clockEdge(read_request, read_address, write_request, write_address, write_data, write_two);
   top_->clk = 0;
   top_->eval();
-  ++cycles_;
 }
 
 void VerilatedSadCore::powerUp() {
@@ -62,7 +61,6 @@ void VerilatedSadCore::busWrite(uint32_t offset, uint16_t value) {
   tick();
   top_->bus_write = 0;
   for (int i = 1; i < n; ++i) tick();
-  bus_cycles_ += n;
 }
 
 uint16_t VerilatedSadCore::busRead(uint32_t offset) {
@@ -73,7 +71,6 @@ uint16_t VerilatedSadCore::busRead(uint32_t offset) {
   top_->bus_read = 0;
   const uint16_t value = top_->bus_read_data;
   for (int i = 1; i < n; ++i) tick();
-  bus_cycles_ += n;
   return value;
 }
 

@@ -32,9 +32,6 @@ class VerilatedSadCore {
   bool interrupt() const;
   // Clocks the core until STATUS.BUSY clears or `max_cycles` pass; the cycles clocked.
   uint64_t runWhileBusy(uint64_t max_cycles);
-  // Logic cycles since power-up, and how many of them the bus took.
-  uint64_t cycles() const { return cycles_; }
-  uint64_t busCycles() const { return bus_cycles_; }
 
  private:
   void tick();  // one logic clock cycle
@@ -42,7 +39,6 @@ class VerilatedSadCore {
   std::unique_ptr<VerilatedContext> context_;
   std::unique_ptr<Vstereo_sad_core> top_;
   SramControllerModel memory_;
-  uint64_t cycles_ = 0, bus_cycles_ = 0;
   int bus_phase_ = 0;  // thousandths of a logic cycle left over from the last bus access
 };
 
