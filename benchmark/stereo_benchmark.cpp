@@ -1,9 +1,10 @@
 // Speed of our SAD matcher against OpenCV's StereoBM in the same process (issue 2 benchmark),
 // the cost of the confidence filter relative to matching, affine rectification against the
 // full remap of calibrated rectification, and the FPGA offload (modelled hardware frame rate,
-// host-side cost; fpga_offload.cpp). Not a test: it prints tables.
+// host-side cost; fpga_offload.cpp), and census / semi-global matching against OpenCV's
+// StereoSGBM-3way. Not a test: it prints tables.
 //
-//   stereo_benchmark [--repeat N] [--fpga-only | --rectification-only]
+//   stereo_benchmark [--repeat N] [--fpga-only | --rectification-only | --semi-global-only]
 //   (N timed frames per measurement, default 15)
 //
 // Ours: CpuBackend, prefilter none, subpixel off, no checks: plain winner-take-all SAD, which
@@ -164,6 +165,65 @@ void runMatchingCase(const BenchmarkCase& c, bool single_thread, int repeat) {
               bm_t.cpu_ms, bm_t.cpu_ms / ours_t.cpu_ms);
 }
 
+// Census costs and semi-global aggregation (issue 11) against OpenCV's StereoSGBM in MODE_SGBM_3WAY
+// (the evaluation anchor's settings: block 5, P1 8 * 25, P2 32 * 25, uniqueness 10,
+// disp12MaxDiff 1; speckle filtering off, as ours does none while matching) at 640x480 with
+// 64 disparities on one thread, and each variant's cost relative to our SAD block matcher
+// (9x9, the matching table's case). Alternate rounds as runMatchingCase; thread CPU time.
+void runSemiGlobalCases(int repeat) {
+  cv::setNumThreads(1);
+  const BenchmarkCase c{640, 480, 64, 9};
+  const StereoPair pair = makePair(c.width, c.height);
+  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(0, c.disparity_range, 5, 8 * 25, 32 * 25, 1,
+                                                        63, 10, 0, 0, cv::StereoSGBM::MODE_SGBM_3WAY);
+  cv::Mat sgbm_disparity;
+  auto run_sgbm = [&] { sgbm->compute(pair.left, pair.right, sgbm_disparity); };
+  CpuBackend sad;
+  check(sad.configure(rawMatcherOptions(c, 1)), "configure");
+  MatchingEvidence evidence;
+  auto run_sad = [&] { check(sad.compute(pair.left, pair.right, &evidence), "compute"); };
+  struct Variant {
+    const char* name;
+    MatchingCost cost;
+    Aggregation aggregation;
+    int window, census_width, census_height;
+  };
+  const Variant variants[] = {
+      {"census 9x7, 4 paths", MatchingCost::kCensus, Aggregation::kSgm4, 1, 9, 7},
+      {"census 5x5, 4 paths", MatchingCost::kCensus, Aggregation::kSgm4, 1, 5, 5},
+      {"census 9x7, 8 paths", MatchingCost::kCensus, Aggregation::kSgm8, 1, 9, 7},
+      {"census+SAD 9x7, 8 paths", MatchingCost::kCensusSad, Aggregation::kSgm8, 1, 9, 7},
+      {"census 9x7, window 9", MatchingCost::kCensus, Aggregation::kWindow, 9, 9, 7},
+  };
+  std::printf("\nCensus and semi-global, 640x480, 64 disparities, one thread (thread CPU ms per frame); "
+              "SGBM-3way / ours >= 1.5 is the issue's target for 4 paths\n");
+  std::printf("%-26s | %8s %8s %8s | %12s %10s\n", "ours", "ours", "SGBM-3w", "SAD 9x9",
+              "SGBM / ours", "ours / SAD");
+  for (const Variant& v : variants) {
+    MatcherOptions o = rawMatcherOptions(c, 1);
+    o.cost = v.cost;
+    o.aggregation = v.aggregation;
+    o.window_size = v.window;
+    o.census_width = v.census_width;
+    o.census_height = v.census_height;
+    o.prefilter = v.cost == MatchingCost::kCensusSad ? Prefilter::kSobelX : Prefilter::kNone;
+    o.prefilter_cap = 15;
+    o.sgm_p1 = 8;
+    o.sgm_p2 = 96;
+    CpuBackend backend;
+    check(backend.configure(o), "configure");
+    auto run_ours = [&] { check(backend.compute(pair.left, pair.right, &evidence), "compute"); };
+    double ours = 1e30, sgbm_ms = 1e30, sad_ms = 1e30;
+    for (int round = 0; round < 2; ++round) {
+      ours = std::min(ours, medianCpuMilliseconds(repeat, run_ours));
+      sgbm_ms = std::min(sgbm_ms, medianCpuMilliseconds(repeat, run_sgbm));
+      sad_ms = std::min(sad_ms, medianCpuMilliseconds(repeat, run_sad));
+    }
+    std::printf("%-26s | %8.2f %8.2f %8.2f | %12.2f %10.2f\n", v.name, ours, sgbm_ms, sad_ms,
+                sgbm_ms / ours, ours / sad_ms);
+  }
+}
+
 struct ConfidenceVariant {
   const char* name;
   ConfidenceOptions options;
@@ -284,7 +344,7 @@ void runRectificationCosts(int repeat) {
 int main(int argc, char** argv) {
   using embedded_stereo::BenchmarkCase;
   int repeat = 15;
-  bool fpga_only = false, rectification_only = false;
+  bool fpga_only = false, rectification_only = false, semi_global_only = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
       repeat = std::atoi(argv[++i]);
@@ -292,8 +352,11 @@ int main(int argc, char** argv) {
       fpga_only = true;
     } else if (std::strcmp(argv[i], "--rectification-only") == 0) {
       rectification_only = true;
+    } else if (std::strcmp(argv[i], "--semi-global-only") == 0) {
+      semi_global_only = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--fpga-only | --rectification-only]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeat N] [--fpga-only | --rectification-only | --semi-global-only]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -303,6 +366,10 @@ int main(int argc, char** argv) {
   }
   if (rectification_only) {
     embedded_stereo::runRectificationCosts(repeat);
+    return 0;
+  }
+  if (semi_global_only) {
+    embedded_stereo::runSemiGlobalCases(repeat);
     return 0;
   }
   const std::vector<BenchmarkCase> cases{{352, 288, 32, 7}, {640, 480, 64, 9}, {1280, 720, 128, 9}};
@@ -320,6 +387,7 @@ int main(int argc, char** argv) {
   }
   if (!fpga_only) embedded_stereo::runConfidenceCosts(cases[1], repeat);
   if (!fpga_only) embedded_stereo::runRectificationCosts(repeat);
+  if (!fpga_only) embedded_stereo::runSemiGlobalCases(repeat);
   embedded_stereo::runFpgaOffload(
       {{"352x288/32/7x7 plain SAD", 352, 288, 32, 7, false},
        {"640x480/64/9x9 plain SAD", 640, 480, 64, 9, false},

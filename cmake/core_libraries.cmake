@@ -7,12 +7,14 @@
 # (An AVX-512BW build through OpenCV's intrinsics measured slower than AVX2, so there is none.)
 file(GLOB_RECURSE CORE_SOURCES ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
 list(FILTER CORE_SOURCES EXCLUDE REGEX "/simd/")
-set(CORE_SIMD_SOURCES ${PROJECT_SOURCE_DIR}/src/core/simd/sad_kernel_baseline.cpp)
+set(CORE_SIMD_SOURCES ${PROJECT_SOURCE_DIR}/src/core/simd/sad_kernel_baseline.cpp
+                      ${PROJECT_SOURCE_DIR}/src/core/simd/cost_volume_kernel_baseline.cpp)
 set(CORE_SIMD_DEFINITIONS "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  set(AVX2_KERNEL ${PROJECT_SOURCE_DIR}/src/core/simd/sad_kernel_avx2.cpp)
+  set(AVX2_KERNEL ${PROJECT_SOURCE_DIR}/src/core/simd/sad_kernel_avx2.cpp
+                  ${PROJECT_SOURCE_DIR}/src/core/simd/cost_volume_kernel_avx2.cpp)
   list(APPEND CORE_SIMD_SOURCES ${AVX2_KERNEL})
-  # Only this translation unit is compiled for AVX2; its intrinsics live in OpenCV's
+  # Only these translation units are compiled for AVX2; its intrinsics live in OpenCV's
   # cv::hal_AVX2 namespace so nothing clashes with the baseline build.
   set_source_files_properties(${AVX2_KERNEL} PROPERTIES COMPILE_FLAGS
     "-mavx2 -mfma -mpopcnt -msse4.2 -DCV_CPU_DISPATCH_MODE=AVX2 -DCV_AVX2=1 -DCV_AVX=1 -DCV_SSE4_1=1 -DCV_SSE4_2=1 -DCV_SSSE3=1 -DCV_SSE3=1 -DCV_POPCNT=1 -DCV_FMA3=1")

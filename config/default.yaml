@@ -3,14 +3,21 @@
 # launch/pipeline.launch loads this file into the disparity and confidence_filter nodelets;
 # `stereo_match --config FILE` reads the same keys. Flat keys, named like the parameters.
 
-# ---- SAD matcher (disparity nodelet) ----
-window_size: 9            # side of the square SAD window, pixels: odd, 3..21
+# ---- matcher (disparity nodelet) ----
+window_size: 9            # side of the square window, pixels: odd, 3..21 (1 with census or sgm)
 min_disparity: 0          # smallest disparity searched, pixels (may be negative)
 disparity_range: 64       # number of disparities searched, >= 1
 prefilter: xsobel         # none | gaussian | log | xsobel
 prefilter_cap: 31         # clamp of the xsobel prefilter, grey levels: 1..63
 subpixel: equiangular     # off | equiangular | parabola
 threads: 0                # worker threads, 0 = all cores
+cost: sad                 # sad | census | census_sad (per-pixel matching cost)
+aggregation: window       # window | sgm4 | sgm8 (semi-global over 4 or 8 paths)
+census_width: 9           # census window, pixels: odd 3..9, at most 65 pixels (9x7)
+census_height: 7
+sgm_p1: 8                 # semi-global penalty of a 1-pixel disparity change, cost units
+sgm_p2: 96                # ... of a larger jump: sgm_p1 < sgm_p2 <= 8191
+sgm_p2_gradient: 0        # grey levels at which P2 halves (adapted to edges); 0 = fixed P2
 
 # ---- confidence checks (confidence_filter nodelet) ----
 left_right_check: true

@@ -77,6 +77,13 @@
   <arg name="prefilter_cap" default=""/>
   <arg name="subpixel" default=""/>
   <arg name="threads" default=""/>
+  <arg name="cost" default=""/>
+  <arg name="aggregation" default=""/>
+  <arg name="census_width" default=""/>
+  <arg name="census_height" default=""/>
+  <arg name="sgm_p1" default=""/>
+  <arg name="sgm_p2" default=""/>
+  <arg name="sgm_p2_gradient" default=""/>
   <arg name="evidence_small_window" default=""/>
   <arg name="evidence_texture" default=""/>
   <!-- Confidence parameters (confidence_filter nodelet); "" = the value in `config`. -->
@@ -138,6 +145,13 @@
       <param if="$(eval arg('prefilter_cap') != '')" name="prefilter_cap" value="$(arg prefilter_cap)"/>
       <param if="$(eval arg('subpixel') != '')" name="subpixel" value="$(arg subpixel)"/>
       <param if="$(eval arg('threads') != '')" name="threads" value="$(arg threads)"/>
+      <param if="$(eval arg('cost') != '')" name="cost" value="$(arg cost)"/>
+      <param if="$(eval arg('aggregation') != '')" name="aggregation" value="$(arg aggregation)"/>
+      <param if="$(eval arg('census_width') != '')" name="census_width" value="$(arg census_width)"/>
+      <param if="$(eval arg('census_height') != '')" name="census_height" value="$(arg census_height)"/>
+      <param if="$(eval arg('sgm_p1') != '')" name="sgm_p1" value="$(arg sgm_p1)"/>
+      <param if="$(eval arg('sgm_p2') != '')" name="sgm_p2" value="$(arg sgm_p2)"/>
+      <param if="$(eval arg('sgm_p2_gradient') != '')" name="sgm_p2_gradient" value="$(arg sgm_p2_gradient)"/>
       <param if="$(eval arg('evidence_small_window') != '')" name="evidence_small_window" value="$(arg evidence_small_window)"/>
       <param if="$(eval arg('evidence_texture') != '')" name="evidence_texture" value="$(arg evidence_texture)"/>
     </node>

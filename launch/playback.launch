@@ -57,6 +57,13 @@
   <arg name="prefilter_cap" default=""/>
   <arg name="subpixel" default=""/>
   <arg name="threads" default=""/>
+  <arg name="cost" default=""/>
+  <arg name="aggregation" default=""/>
+  <arg name="census_width" default=""/>
+  <arg name="census_height" default=""/>
+  <arg name="sgm_p1" default=""/>
+  <arg name="sgm_p2" default=""/>
+  <arg name="sgm_p2_gradient" default=""/>
   <arg name="evidence_small_window" default=""/>
   <arg name="evidence_texture" default=""/>
   <arg name="left_right_check" default=""/>
@@ -119,6 +126,13 @@
     <arg name="prefilter_cap" value="$(arg prefilter_cap)"/>
     <arg name="subpixel" value="$(arg subpixel)"/>
     <arg name="threads" value="$(arg threads)"/>
+    <arg name="cost" value="$(arg cost)"/>
+    <arg name="aggregation" value="$(arg aggregation)"/>
+    <arg name="census_width" value="$(arg census_width)"/>
+    <arg name="census_height" value="$(arg census_height)"/>
+    <arg name="sgm_p1" value="$(arg sgm_p1)"/>
+    <arg name="sgm_p2" value="$(arg sgm_p2)"/>
+    <arg name="sgm_p2_gradient" value="$(arg sgm_p2_gradient)"/>
     <arg name="evidence_small_window" value="$(arg evidence_small_window)"/>
     <arg name="evidence_texture" value="$(arg evidence_texture)"/>
     <arg name="left_right_check" value="$(arg left_right_check)"/>

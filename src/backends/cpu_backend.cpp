@@ -7,10 +7,12 @@ namespace embedded_stereo {
 BackendCapabilities CpuBackend::capabilities() const {
   BackendCapabilities c;
   c.name = "cpu";
+  c.min_window_size = 1;  // validate() allows 1 with a census cost or semi-global aggregation
   return c;
 }
 
 Status CpuBackend::onConfigure(const MatcherOptions& options, const EvidenceRequest& request) {
+  if (!usesBlockMatcher(options)) return cost_volume_matcher_.setOptions(options);
   Status s = matcher_.setOptions(options);
   // Texture describes the scene, not the prefilter: compute() takes it from the unfiltered image.
   EvidenceRequest matcher_request = request;
@@ -23,6 +25,13 @@ Status CpuBackend::compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
                            MatchingEvidence* evidence) {
   Status s = checkMatchingInput(left_grey, right_grey, options().window_size);
   if (!s.ok()) return s;
+  if (!usesBlockMatcher(options())) {
+    // Census and semi-global: the matcher prefilters (SAD) and transforms (census) itself.
+    s = cost_volume_matcher_.compute(left_grey, right_grey, evidence);
+    if (!s.ok()) return s;
+    if (request().texture) computeWindowVariance(left_grey, options().window_size, &evidence->texture);
+    return Status::Ok();
+  }
   // The filtered images are the inputs themselves without a prefilter, else views of the
   // buffers below: the buffers never alias an input (the caller may free it after the frame).
   const cv::Mat left = applyPrefilter(left_grey, options().prefilter, options().prefilter_cap,

@@ -27,6 +27,13 @@ Status checkCapabilities(const MatcherOptions& o, const EvidenceRequest& request
   if (std::find(c.subpixel.begin(), c.subpixel.end(), o.subpixel) == c.subpixel.end()) {
     return Status::Error(who + " has no subpixel mode '" + toString(o.subpixel) + "'");
   }
+  const std::string limit = c.matching_limit.empty() ? std::string() : " (" + c.matching_limit + ")";
+  if (std::find(c.costs.begin(), c.costs.end(), o.cost) == c.costs.end()) {
+    return Status::Error(who + " has no matching cost '" + toString(o.cost) + "'" + limit);
+  }
+  if (std::find(c.aggregations.begin(), c.aggregations.end(), o.aggregation) == c.aggregations.end()) {
+    return Status::Error(who + " has no aggregation '" + toString(o.aggregation) + "'" + limit);
+  }
   if (request.small_window && !c.small_window) {
     return Status::Error(who + " cannot compute the small-window disparity");
   }
@@ -39,6 +46,11 @@ Status StereoBackend::configure(const MatcherOptions& options, const EvidenceReq
   if (!s.ok()) return s;
   s = checkCapabilities(options, request, capabilities());
   if (!s.ok()) return s;
+  if (request.small_window && !usesBlockMatcher(options)) {
+    return Status::Error("the multi-window check needs the SAD block matcher (cost sad, "
+                         "aggregation window), not cost " + std::string(toString(options.cost)) +
+                         " with aggregation " + toString(options.aggregation));
+  }
   if (request.small_window && options.window_size < 5) {
     return Status::Error("the multi-window check needs window_size >= 5");
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "embedded_stereo/backends/cpu_backend.h"
+#include "embedded_stereo/core/cost_volume_matcher.h"
 #include "../support/test_data.h"
 
 namespace embedded_stereo {
@@ -66,6 +67,44 @@ TEST(CpuBackend, SwitchingThePrefilterNeverWritesIntoAnEarlierInput) {
     ASSERT_TRUE(fresh.compute(left1, right1, &expected).ok());
     expectSameEvidence(evidence, expected, std::string(toString(p)) + " then none");
   }
+}
+
+// Census and semi-global options run the cost-volume matcher: the backend's evidence is the
+// reference's, texture comes from the unfiltered image, and the multi-window check (which needs
+// the SAD block matcher's small window) is refused with the reason.
+TEST(CpuBackend, CensusAndSemiGlobalOptionsRunTheCostVolumeMatcher) {
+  cv::Mat left, right;
+  makePair(7, &left, &right);
+  MatcherOptions o = options(Prefilter::kSobelX);
+  o.cost = MatchingCost::kCensusSad;
+  o.aggregation = Aggregation::kSgm8;
+  o.window_size = 3;
+  o.census_width = 5, o.census_height = 5;
+  o.prefilter_cap = 15;
+  CpuBackend backend;
+  EvidenceRequest request;
+  request.texture = true;
+  ASSERT_TRUE(backend.configure(o, request).ok());
+  MatchingEvidence got, ref;
+  ASSERT_TRUE(backend.compute(left, right, &got).ok());
+  ASSERT_TRUE(computeReferenceCostVolumeEvidence(left, right, o, &ref).ok());
+  expectSameEvidence(got, ref, "census_sad sgm8");
+  cv::Mat texture;
+  computeWindowVariance(left, o.window_size, &texture);
+  ASSERT_FALSE(got.texture.empty());
+  cv::Mat got_texture = got.texture.clone();
+  cv::patchNaNs(got_texture, -1);  // NaN where the window leaves the image, in both
+  cv::patchNaNs(texture, -1);
+  EXPECT_EQ(cv::norm(got_texture, texture, cv::NORM_INF), 0);
+
+  request = EvidenceRequest();
+  request.small_window = true;
+  const Status s = backend.configure(o, request);
+  EXPECT_NE(s.message().find("needs the SAD block matcher"), std::string::npos) << s.message();
+  EXPECT_EQ(backend.options().aggregation, Aggregation::kSgm8) << "the previous configuration stays";
+  o.window_size = 1;
+  o.cost = MatchingCost::kCensus;
+  EXPECT_TRUE(backend.configure(o).ok()) << "window 1 with a census cost";
 }
 
 }  // namespace

@@ -182,6 +182,26 @@ TEST(FpgaFaults, SettingsAreCheckedByName) {
   EXPECT_NE(fpga.configure(o).message().find("no prefilter 'gaussian'"), std::string::npos);
 }
 
+// Census costs and semi-global aggregation are the CPU backend's until the core learns them:
+// the FPGA backend refuses them with the reason and keeps its configuration.
+TEST(FpgaFaults, CensusAndSemiGlobalOptionsAreRefusedWithTheReason) {
+  FpgaBackend fpga;
+  ASSERT_TRUE(fpga.initialize({{"device", "model"}}).ok());
+  ASSERT_TRUE(fpga.configure(smallOptions()).ok());
+  MatcherOptions o = smallOptions();
+  o.cost = MatchingCost::kCensus;
+  Status s = fpga.configure(o);
+  EXPECT_NE(s.message().find("no matching cost 'census'"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("the FPGA core computes SAD over the window only"), std::string::npos) << s.message();
+  o = smallOptions();
+  o.aggregation = Aggregation::kSgm4;
+  s = fpga.configure(o);
+  EXPECT_NE(s.message().find("no aggregation 'sgm4'"), std::string::npos) << s.message();
+  EXPECT_EQ(fpga.options().aggregation, Aggregation::kWindow);
+  CpuBackend cpu;
+  EXPECT_TRUE(cpu.configure(o).ok());
+}
+
 // The real thing: the fpga_emulator process serving shm:NAME, the driver's mmap link.
 class FpgaEmulatorProcess : public ::testing::Test {
  protected:

@@ -77,23 +77,6 @@ void loadPreset(const std::string& file, PresetOptions* preset) {
   ASSERT_TRUE(s.ok()) << s.message();
 }
 
-void runPreset(const PresetOptions& preset, const cv::Mat& left, const cv::Mat& right,
-               cv::Mat* disparity) {
-  ConfidenceFilter filter;
-  Status s = filter.setOptions(preset.confidence);
-  ASSERT_TRUE(s.ok()) << s.message();
-  CpuBackend backend;
-  s = backend.configure(preset.matcher, filter.evidenceRequest());
-  ASSERT_TRUE(s.ok()) << s.message();
-  MatchingEvidence evidence;
-  s = backend.compute(left, right, &evidence);
-  ASSERT_TRUE(s.ok()) << s.message();
-  cv::Mat confidence;
-  ConfidenceStatistics statistics;
-  s = filter.apply(evidence, disparity, &confidence, &statistics);
-  ASSERT_TRUE(s.ok()) << s.message();
-}
-
 // The evaluation tool's SGBM range for a scene: ceil(1.4 x max gt) + 1, rounded up to 16.
 int toolSgbmRange(const GroundTruthScene& scene) {
   const int range = static_cast<int>(std::ceil(1.4 * scene.max_disparity - 1e-9)) + 1;
@@ -159,8 +142,8 @@ void evaluateScene(const GroundTruthScene& scene, const PresetOptions& dense,
   ASSERT_TRUE(toGrey(scene.left, PixelEncoding::kBgr8, &left, &left).ok());
   ASSERT_TRUE(toGrey(scene.right, PixelEncoding::kBgr8, &right, &right).ok());
   cv::Mat dense_disparity, sparse_disparity;
-  ASSERT_NO_FATAL_FAILURE(runPreset(dense, left, right, &dense_disparity));
-  ASSERT_NO_FATAL_FAILURE(runPreset(sparse, left, right, &sparse_disparity));
+  ASSERT_TRUE(testing_support::runPreset(dense, left, right, &dense_disparity).ok());
+  ASSERT_TRUE(testing_support::runPreset(sparse, left, right, &sparse_disparity).ok());
   ASSERT_NO_FATAL_FAILURE(evaluate(dense_disparity, scene, &result->dense));
   ASSERT_NO_FATAL_FAILURE(evaluate(sparse_disparity, scene, &result->sparse));
   const Status s =

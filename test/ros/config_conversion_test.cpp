@@ -1,5 +1,9 @@
 // dynamic_reconfigure configs -> core options: defaults agree with the core's, names parse,
 // invalid values are refused with the reason and never adjusted.
+#include <functional>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "embedded_stereo/ros/config_conversion.h"
@@ -19,6 +23,13 @@ TEST(ConfigConversion, DisparityDefaultsAreTheCoreDefaults) {
   EXPECT_EQ(options.prefilter_cap, core.prefilter_cap);
   EXPECT_EQ(options.subpixel, core.subpixel);
   EXPECT_EQ(options.threads, core.threads);
+  EXPECT_EQ(options.cost, core.cost);
+  EXPECT_EQ(options.aggregation, core.aggregation);
+  EXPECT_EQ(options.census_width, core.census_width);
+  EXPECT_EQ(options.census_height, core.census_height);
+  EXPECT_EQ(options.sgm_p1, core.sgm_p1);
+  EXPECT_EQ(options.sgm_p2, core.sgm_p2);
+  EXPECT_EQ(options.sgm_p2_gradient, core.sgm_p2_gradient);
 }
 
 TEST(ConfigConversion, ParsesPrefilterAndSubpixelNames) {
@@ -33,6 +44,69 @@ TEST(ConfigConversion, ParsesPrefilterAndSubpixelNames) {
   EXPECT_EQ(options.subpixel, Subpixel::kParabola);
   EXPECT_EQ(options.min_disparity, -8);
   EXPECT_EQ(options.disparity_range, 37);
+}
+
+TEST(ConfigConversion, ParsesCostAggregationAndTheirParameters) {
+  DisparityConfig config = DisparityConfig::__getDefault__();
+  config.cost = "census_sad";
+  config.aggregation = "sgm8";
+  config.window_size = 1;  // allowed with a census cost or semi-global aggregation
+  config.census_width = 7;
+  config.census_height = 9;
+  config.sgm_p1 = 5;
+  config.sgm_p2 = 120;
+  config.sgm_p2_gradient = 16;
+  MatcherOptions options;
+  const Status status = toMatcherOptions(config, &options);
+  ASSERT_TRUE(status.ok()) << status.message();
+  EXPECT_EQ(options.cost, MatchingCost::kCensusSad);
+  EXPECT_EQ(options.aggregation, Aggregation::kSgm8);
+  EXPECT_EQ(options.window_size, 1);
+  EXPECT_EQ(options.census_width, 7);
+  EXPECT_EQ(options.census_height, 9);
+  EXPECT_EQ(options.sgm_p1, 5);
+  EXPECT_EQ(options.sgm_p2, 120);
+  EXPECT_EQ(options.sgm_p2_gradient, 16);
+  config.cost = "census";
+  config.aggregation = "sgm4";
+  ASSERT_TRUE(toMatcherOptions(config, &options).ok());
+  EXPECT_EQ(options.cost, MatchingCost::kCensus);
+  EXPECT_EQ(options.aggregation, Aggregation::kSgm4);
+}
+
+TEST(ConfigConversion, InvalidCostAggregationValuesAreRefusedNotAdjusted) {
+  struct Case {
+    const char* what;
+    std::function<void(DisparityConfig*)> change;
+    const char* expect;  // in the message
+  };
+  const std::vector<Case> cases = {
+      {"unknown cost", [](DisparityConfig* c) { c->cost = "ncc"; }, "cost"},
+      {"unknown aggregation", [](DisparityConfig* c) { c->aggregation = "sgm16"; }, "aggregation"},
+      {"window 1 with SAD over the window", [](DisparityConfig* c) { c->window_size = 1; },
+       "window_size"},
+      {"even census width",
+       [](DisparityConfig* c) { c->cost = "census"; c->census_width = 8; }, "census"},
+      {"census 9x9 (81 > 65 pixels)",
+       [](DisparityConfig* c) { c->cost = "census"; c->census_height = 9; }, "census"},
+      {"p1 = p2", [](DisparityConfig* c) { c->sgm_p1 = 96; }, "sgm_p1"},
+      {"p2 above 8191", [](DisparityConfig* c) { c->sgm_p2 = 8192; }, "sgm_p2"},
+      {"negative p1", [](DisparityConfig* c) { c->sgm_p1 = -1; }, "sgm_p1"},
+      {"gradient above 255", [](DisparityConfig* c) { c->sgm_p2_gradient = 256; },
+       "sgm_p2_gradient"},
+  };
+  for (const Case& c : cases) {
+    DisparityConfig config = DisparityConfig::__getDefault__();
+    c.change(&config);
+    MatcherOptions options;
+    options.census_width = 3;  // must stay as it was
+    const Status status = toMatcherOptions(config, &options);
+    ASSERT_FALSE(status.ok()) << c.what;
+    EXPECT_NE(status.message().find(c.expect), std::string::npos)
+        << c.what << ": " << status.message();
+    EXPECT_EQ(options.census_width, 3) << c.what;
+    EXPECT_EQ(options.cost, MatchingCost::kSad) << c.what;
+  }
 }
 
 TEST(ConfigConversion, EvenWindowIsRefusedNotAdjusted) {

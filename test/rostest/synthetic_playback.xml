@@ -18,6 +18,9 @@
   <arg name="window_size" default="9"/>
   <arg name="min_disparity" default="0"/>
   <arg name="disparity_range" default="64"/>
+  <!-- The matching cost and its aggregation ("" = the config's: SAD over the window). -->
+  <arg name="cost" default=""/>
+  <arg name="aggregation" default=""/>
   <arg name="namespace" default="stereo"/>
   <arg name="manager" default="stereo_nodelet_manager"/>
   <arg name="rate_hz" default="10"/>
@@ -41,6 +44,8 @@
     <arg name="window_size" value="$(arg window_size)"/>
     <arg name="min_disparity" value="$(arg min_disparity)"/>
     <arg name="disparity_range" value="$(arg disparity_range)"/>
+    <arg name="cost" value="$(arg cost)"/>
+    <arg name="aggregation" value="$(arg aggregation)"/>
   </include>
 
   <test test-name="$(arg test_name)" pkg="embedded_stereo" type="pipeline_synthetic_test_node"

@@ -5,6 +5,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "embedded_stereo/backends/cpu_backend.h"
+#include "embedded_stereo/core/confidence_filter.h"
+
 namespace embedded_stereo {
 namespace testing_support {
 namespace {
@@ -39,6 +42,18 @@ const std::map<std::string, Setter>& setters() {
          return parseSubpixel(v, &o->matcher.subpixel);
        })},
       {"threads", number<int>([](PresetOptions* o) { return &o->matcher.threads; })},
+      {"cost", named([](const std::string& v, PresetOptions* o) {
+         return parseMatchingCost(v, &o->matcher.cost);
+       })},
+      {"aggregation", named([](const std::string& v, PresetOptions* o) {
+         return parseAggregation(v, &o->matcher.aggregation);
+       })},
+      {"census_width", number<int>([](PresetOptions* o) { return &o->matcher.census_width; })},
+      {"census_height", number<int>([](PresetOptions* o) { return &o->matcher.census_height; })},
+      {"sgm_p1", number<int>([](PresetOptions* o) { return &o->matcher.sgm_p1; })},
+      {"sgm_p2", number<int>([](PresetOptions* o) { return &o->matcher.sgm_p2; })},
+      {"sgm_p2_gradient",
+       number<int>([](PresetOptions* o) { return &o->matcher.sgm_p2_gradient; })},
       {"left_right_check",
        number<bool>([](PresetOptions* o) { return &o->confidence.left_right_check; })},
       {"left_right_max_diff",
@@ -107,6 +122,21 @@ Status loadPresetOptions(const std::string& path, PresetOptions* options) {
   if (!s.ok()) return Status::Error(path + ": " + s.message());
   *options = loaded;
   return Status::Ok();
+}
+
+Status runPreset(const PresetOptions& preset, const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) {
+  ConfidenceFilter filter;
+  Status s = filter.setOptions(preset.confidence);
+  if (!s.ok()) return s;
+  CpuBackend backend;
+  s = backend.configure(preset.matcher, filter.evidenceRequest());
+  if (!s.ok()) return s;
+  MatchingEvidence evidence;
+  s = backend.compute(left, right, &evidence);
+  if (!s.ok()) return s;
+  cv::Mat confidence;
+  ConfidenceStatistics statistics;
+  return filter.apply(evidence, disparity, &confidence, &statistics);
 }
 
 }  // namespace testing_support

@@ -2,6 +2,7 @@
 // Tsukuba against the thesis's numbers (skipped when ../shared/data is absent).
 #include <sys/stat.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -123,6 +124,8 @@ TEST(EvaluateTool, SyntheticPlaneIsMatchedExactly) {
   EXPECT_EQ(row[column(metrics, "bad_1")], "0");
   EXPECT_EQ(row[column(metrics, "thesis_count")], "0");
   EXPECT_EQ(row[column(metrics, "density")], "1");
+  EXPECT_EQ(row[column(metrics, "d1")], "0");
+  EXPECT_EQ(row[column(metrics, "d1_valid")], "0");
   removeTree(dir);
 }
 
@@ -182,6 +185,55 @@ TEST(EvaluateTool, RecordedBagFramesAndFilesAreEvaluated) {
                  "--bag", dir + "/recorded.bag", "--topic", "/nothing", "--output", out}, &err),
             tools::kExitFailure);
   EXPECT_NE(err.find("/nothing"), std::string::npos) << err;
+  removeTree(dir);
+}
+
+// KITTI's D1 (|d - gt| > 3 px and > 5 % of gt) next to the Middlebury rates, in metrics.csv,
+// metrics.json, window_sweep.csv's header and the report: gt 20 px everywhere; a quarter of the
+// map missing, a quarter at 23.5 (D1-bad: 3.5 > 3 and > 1), a quarter at 22.9 (D1-good: 2.9)
+// and a quarter exact.
+TEST(EvaluateTool, D1RatesAreReportedWithAndWithoutMissingPixels) {
+  const std::string dir = makeTempDir();
+  ASSERT_FALSE(dir.empty());
+  const cv::Mat image = testing_support::randomImage(24, 40, CV_8UC1, 5);
+  const cv::Mat gt(24, 40, CV_8UC1, cv::Scalar(20 * 4));  // 20 px at scale 4
+  ASSERT_TRUE(cv::imwrite(dir + "/left.png", image) && cv::imwrite(dir + "/right.png", image) &&
+              cv::imwrite(dir + "/gt.png", gt));
+  cv::Mat map(24, 40, CV_32FC1, cv::Scalar(20.0f));
+  map.colRange(0, 10).setTo(std::nanf(""));
+  map.colRange(10, 20).setTo(23.5f);
+  map.colRange(20, 30).setTo(22.9f);
+  ASSERT_TRUE(tools::writeDisparityFile(dir + "/quarters.pfm", map).ok());
+  const std::string out = dir + "/out";
+  std::string err;
+  ASSERT_EQ(run({"--left", dir + "/left.png", "--right", dir + "/right.png", "--gt", dir + "/gt.png",
+                 "--gt-scale", "4", "--disparity", dir + "/quarters.pfm", "--no-builtins",
+                 "--no-plots", "--no-ply", "--output", out}, &err),
+            tools::kExitOk)
+      << err;
+  const std::string metrics = out + "/metrics.csv";
+  ASSERT_GE(column(metrics, "d1"), 0);
+  ASSERT_GE(column(metrics, "d1_valid"), 0);
+  const std::vector<std::string> row = csvRow(metrics, "left,file_quarters,known");
+  ASSERT_FALSE(row.empty());
+  EXPECT_EQ(row[column(metrics, "pixels")], "960");
+  EXPECT_EQ(row[column(metrics, "valid")], "720");
+  EXPECT_EQ(row[column(metrics, "d1")], "0.5");  // (240 bad + 240 missing) / 960
+  EXPECT_DOUBLE_EQ(std::atof(row[column(metrics, "d1_valid")].c_str()), 0.33333333);  // 240 / 720
+  EXPECT_EQ(row[column(metrics, "bad_1")], "0.75");  // 2.9 is > 1 px bad for Middlebury
+  EXPECT_DOUBLE_EQ(std::atof(row[column(metrics, "bad_valid_1")].c_str()), 0.66666667);
+  std::ifstream json_in(out + "/metrics.json");
+  std::stringstream json;
+  json << json_in.rdbuf();
+  EXPECT_NE(json.str().find("\"d1\": 0.5, \"d1_valid\": 0.33333333"), std::string::npos);
+  const std::string sweep = out + "/window_sweep.csv";
+  EXPECT_GE(column(sweep, "d1"), 0);
+  EXPECT_GE(column(sweep, "d1_valid"), 0);
+  std::ifstream html_in(out + "/report.html");
+  std::stringstream html;
+  html << html_in.rdbuf();
+  EXPECT_NE(html.str().find("<th>D1 nonocc %</th><th>D1 among valid nonocc %</th>"),
+            std::string::npos);
   removeTree(dir);
 }
 

@@ -96,6 +96,51 @@ TEST_F(StereoMatchTest, DefaultFilteredMatchingWritesPngDisparityTimes256) {
   EXPECT_GT(valid, 0.8);
 }
 
+// The outdoor presets (census, 8 semi-global paths) through the tool, and the same matcher from
+// flags alone; --raw afterwards is plain SAD again.
+TEST_F(StereoMatchTest, OutdoorPresetsAndCensusFlagsMatchSemiGlobally) {
+  const std::string dense = folder_.file("outdoor_dense.pfm");
+  ToolRun run = stereoMatch({"--left", left_, "--right", right_, "--config",
+                             testing_support::sourceDir() + "/config/outdoor_dense.yaml",
+                             "--disparity-range", "32", "--output", dense});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  cv::Mat d;
+  ASSERT_TRUE(readDisparityFile(dense, &d).ok());
+  double correct, valid;
+  score(d, 0.5, &correct, &valid);
+  EXPECT_GT(correct, 0.99);
+  EXPECT_GT(valid, 0.999) << "the dense preset fills";
+
+  const std::string flags = folder_.file("flags.pfm");
+  const std::vector<std::string> census{"--left", left_, "--right", right_, "--cost", "census",
+                                        "--aggregation", "sgm4", "--window-size", "1",
+                                        "--census-width", "7", "--census-height", "5", "--sgm-p1", "6",
+                                        "--sgm-p2", "90", "--sgm-p2-gradient", "16",
+                                        "--disparity-range", "32", "--output", flags};
+  std::vector<std::string> print = census;
+  print.push_back("--print-config");
+  run = stereoMatch(print);
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("aggregation: sgm4"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("census_width: 7"), std::string::npos) << run.out;
+  run = stereoMatch(census);
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  ASSERT_TRUE(readDisparityFile(flags, &d).ok());
+  score(d, 0.5, &correct, &valid);
+  EXPECT_GT(correct, 0.99);
+  EXPECT_GT(valid, 0.7);
+
+  run = stereoMatch({"--left", left_, "--right", right_, "--cost", "census", "--window-size", "1",
+                     "--raw", "--print-config", "--output", flags});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("cost: sad"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("window_size: 3"), std::string::npos) << run.out;
+
+  run = stereoMatch({"--left", left_, "--right", right_, "--cost", "sad", "--window-size", "1"});
+  EXPECT_EQ(run.exit_code, kExitBadUsage) << run.out;
+  EXPECT_NE(run.err.find("window_size 1 needs a census cost"), std::string::npos) << run.err;
+}
+
 TEST_F(StereoMatchTest, RepeatPrintsTheMedianTime) {
   const ToolRun run = stereoMatch({"--left", left_, "--right", right_, "--repeat", "3",
                                    "--disparity-range", "16", "--threads", "1"});
@@ -119,6 +164,19 @@ TEST_F(StereoMatchTest, FlagsAfterConfigOverrideItAndFlagsBeforeAreOverridden) {
   ASSERT_EQ(run.exit_code, kExitOk) << run.err;
   EXPECT_NE(run.out.find("subpixel: parabola\n"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("left_right_check: false\n"), std::string::npos) << run.out;
+  // The cost, aggregation, census and semi-global options are flags too.
+  run = stereoMatch({"--cost", "census_sad", "--aggregation=sgm8", "--window-size", "1",
+                     "--census-width", "7", "--census-height", "9", "--sgm-p1", "4",
+                     "--sgm-p2", "80", "--sgm-p2-gradient", "12", "--print-config"});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  for (const char* line : {"cost: census_sad\n", "aggregation: sgm8\n", "window_size: 1\n",
+                           "census_width: 7\n", "census_height: 9\n", "sgm_p1: 4\n",
+                           "sgm_p2: 80\n", "sgm_p2_gradient: 12\n"}) {
+    EXPECT_NE(run.out.find(line), std::string::npos) << line << run.out;
+  }
+  run = stereoMatch({"--cost", "ncc", "--print-config"});
+  EXPECT_EQ(run.exit_code, kExitBadUsage);
+  EXPECT_NE(run.err.find("cost"), std::string::npos) << run.err;
 }
 
 TEST_F(StereoMatchTest, ShippedDefaultConfigGivesTheSameResultAsNoConfig) {
@@ -187,7 +245,9 @@ TEST_F(StereoMatchTest, HelpGoesToStdoutAndListsEveryOption) {
   EXPECT_EQ(run.exit_code, kExitOk);
   for (const char* flag : {"--window-size", "--min-disparity", "--disparity-range", "--prefilter",
                            "--subpixel", "--left-right-check", "--uniqueness-ratio",
-                           "--cost-threshold-check", "--threads", "--raw", "--repeat", "--config"}) {
+                           "--cost-threshold-check", "--threads", "--raw", "--repeat", "--config",
+                           "--cost", "--aggregation", "--census-width", "--census-height",
+                           "--sgm-p1", "--sgm-p2", "--sgm-p2-gradient"}) {
     EXPECT_NE(run.out.find(flag), std::string::npos) << flag;
   }
 }

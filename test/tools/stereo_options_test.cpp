@@ -24,7 +24,8 @@ TEST(StereoOptionsTest, TableNamesAreUniqueAndCoverTheMainParameters) {
   for (const char* n : {"window_size", "min_disparity", "disparity_range", "prefilter",
                         "prefilter_cap", "subpixel", "threads", "left_right_check",
                         "left_right_max_diff", "uniqueness_check", "uniqueness_ratio",
-                        "cost_threshold_check", "cost_low", "cost_high"}) {
+                        "cost_threshold_check", "cost_low", "cost_high", "cost", "aggregation",
+                        "census_width", "census_height", "sgm_p1", "sgm_p2", "sgm_p2_gradient"}) {
     EXPECT_NE(findOptionField(n), nullptr) << n;
   }
   EXPECT_EQ(findOptionField("no_such_option"), nullptr);
@@ -37,6 +38,13 @@ TEST(StereoOptionsTest, EveryFieldRoundTripsThroughText) {
   changed.matcher.min_disparity = -7;
   changed.matcher.prefilter = Prefilter::kSobelX;
   changed.matcher.subpixel = Subpixel::kParabola;
+  changed.matcher.cost = MatchingCost::kCensusSad;
+  changed.matcher.aggregation = Aggregation::kSgm4;
+  changed.matcher.census_width = 7;
+  changed.matcher.census_height = 5;
+  changed.matcher.sgm_p1 = 3;
+  changed.matcher.sgm_p2 = 200;
+  changed.matcher.sgm_p2_gradient = 12;
   changed.confidence.left_right_check = false;
   changed.confidence.uniqueness_ratio = 0.3;
   changed.confidence.cost_high = 17.25;
@@ -65,6 +73,37 @@ TEST(StereoOptionsTest, SetsEachKindOfValue) {
   EXPECT_EQ(o.matcher.subpixel, Subpixel::kOff);
 }
 
+TEST(StereoOptionsTest, SetsCostAggregationAndTheirParameters) {
+  StereoOptions o;
+  EXPECT_EQ(findOptionField("cost")->get(o), "sad");
+  EXPECT_EQ(findOptionField("aggregation")->get(o), "window");
+  ASSERT_TRUE(setOption("cost", "census", &o).ok());
+  ASSERT_TRUE(setOption("aggregation", "sgm8", &o).ok());
+  ASSERT_TRUE(setOption("window_size", "1", &o).ok());
+  ASSERT_TRUE(setOption("census_width", "7", &o).ok());
+  ASSERT_TRUE(setOption("census_height", "9", &o).ok());
+  ASSERT_TRUE(setOption("sgm_p1", "10", &o).ok());
+  ASSERT_TRUE(setOption("sgm_p2", "150", &o).ok());
+  ASSERT_TRUE(setOption("sgm_p2_gradient", "20", &o).ok());
+  EXPECT_EQ(o.matcher.cost, MatchingCost::kCensus);
+  EXPECT_EQ(o.matcher.aggregation, Aggregation::kSgm8);
+  EXPECT_EQ(o.matcher.census_width, 7);
+  EXPECT_EQ(o.matcher.census_height, 9);
+  EXPECT_EQ(o.matcher.sgm_p1, 10);
+  EXPECT_EQ(o.matcher.sgm_p2, 150);
+  EXPECT_EQ(o.matcher.sgm_p2_gradient, 20);
+  EXPECT_TRUE(validate(o).ok()) << validate(o).message();
+  ASSERT_TRUE(setOption("cost", "census_sad", &o).ok());
+  EXPECT_EQ(o.matcher.cost, MatchingCost::kCensusSad);
+  ASSERT_TRUE(setOption("aggregation", "sgm4", &o).ok());
+  EXPECT_EQ(o.matcher.aggregation, Aggregation::kSgm4);
+  ASSERT_TRUE(setOption("aggregation", "window", &o).ok());
+  EXPECT_EQ(o.matcher.aggregation, Aggregation::kWindow);
+  // The flags are the table's names with dashes.
+  EXPECT_EQ(flagName("sgm_p2_gradient"), "sgm-p2-gradient");
+  EXPECT_EQ(flagName("census_width"), "census-width");
+}
+
 TEST(StereoOptionsTest, RefusesValuesOfTheWrongTypeAndNamesTheOption) {
   StereoOptions o;
   const StereoOptions before = o;
@@ -72,7 +111,9 @@ TEST(StereoOptionsTest, RefusesValuesOfTheWrongTypeAndNamesTheOption) {
            {"window_size", "nine"}, {"window_size", "9.5"}, {"window_size", ""},
            {"window_size", "99999999999"}, {"left_right_check", "yes"},
            {"left_right_check", "1"}, {"uniqueness_ratio", "abc"}, {"uniqueness_ratio", "nan"},
-           {"cost_high", "inf"}, {"prefilter", "median"}, {"subpixel", "cubic"}}) {
+           {"cost_high", "inf"}, {"prefilter", "median"}, {"subpixel", "cubic"},
+           {"cost", "ncc"}, {"cost", "SAD"}, {"aggregation", "sgm16"}, {"census_width", "7x9"},
+           {"sgm_p1", "1.5"}, {"sgm_p2", ""}, {"sgm_p2_gradient", "fixed"}}) {
     const Status s = setOption(bad.first, bad.second, &o);
     EXPECT_FALSE(s.ok()) << bad.first << " = '" << bad.second << "'";
     EXPECT_NE(s.message().find(bad.first), std::string::npos) << s.message();
@@ -91,6 +132,20 @@ TEST(StereoOptionsTest, RangesAreCheckedByValidateNotBySet) {
   ASSERT_TRUE(setOption("uniqueness_ratio", "-1", &o).ok());
   EXPECT_FALSE(validate(o).ok());
   EXPECT_TRUE(validate(StereoOptions()).ok());
+  // The new matcher options: set takes any integer, validate() names the field.
+  for (const auto& bad : std::vector<std::pair<std::string, std::string>>{
+           {"sgm_p1", "96"}, {"sgm_p2", "9000"}, {"sgm_p2_gradient", "256"},
+           {"window_size", "1"}}) {
+    o = StereoOptions();
+    ASSERT_TRUE(setOption(bad.first, bad.second, &o).ok()) << bad.first;
+    const Status v = validate(o);
+    EXPECT_FALSE(v.ok()) << bad.first << " = " << bad.second;
+    EXPECT_NE(v.message().find(bad.first), std::string::npos) << v.message();
+  }
+  o = StereoOptions();
+  ASSERT_TRUE(setOption("cost", "census", &o).ok());
+  ASSERT_TRUE(setOption("census_height", "4", &o).ok());
+  EXPECT_NE(validate(o).message().find("census"), std::string::npos) << validate(o).message();
 }
 
 TEST(StereoOptionsTest, AppliesFlatYaml) {
@@ -100,6 +155,16 @@ TEST(StereoOptionsTest, AppliesFlatYaml) {
                                "test.yaml", &o).ok());
   EXPECT_EQ(o.matcher.window_size, 5);
   EXPECT_EQ(o.matcher.prefilter, Prefilter::kLoG);
+  ASSERT_TRUE(applyOptionsYaml("cost: census_sad\naggregation: sgm4\ncensus_width: 5\n"
+                               "census_height: 5\nsgm_p1: 4\nsgm_p2: 64\nsgm_p2_gradient: 8\n",
+                               "sgm.yaml", &o).ok());
+  EXPECT_EQ(o.matcher.cost, MatchingCost::kCensusSad);
+  EXPECT_EQ(o.matcher.aggregation, Aggregation::kSgm4);
+  EXPECT_EQ(o.matcher.census_width, 5);
+  EXPECT_EQ(o.matcher.census_height, 5);
+  EXPECT_EQ(o.matcher.sgm_p1, 4);
+  EXPECT_EQ(o.matcher.sgm_p2, 64);
+  EXPECT_EQ(o.matcher.sgm_p2_gradient, 8);
   EXPECT_FALSE(o.confidence.left_right_check);
   EXPECT_DOUBLE_EQ(o.confidence.uniqueness_ratio, 0.5);
   // Untouched keys keep their values.
@@ -184,10 +249,16 @@ TEST(StereoOptionsTest, ToYamlReadsBackToTheSameOptions) {
   o.confidence.uniqueness_ratio = 0.1;
   o.confidence.cost_threshold_check = true;
   o.confidence.cost_low = 128.0 / 49.0;
+  o.matcher.cost = MatchingCost::kCensus;
+  o.matcher.aggregation = Aggregation::kSgm8;
+  o.matcher.sgm_p2_gradient = 30;
   StereoOptions read;
   ASSERT_TRUE(applyOptionsYaml(toYaml(o), "dump", &read).ok());
   EXPECT_EQ(toYaml(read), toYaml(o));
   EXPECT_EQ(read.confidence.cost_low, o.confidence.cost_low);  // exact, not rounded
+  EXPECT_EQ(read.matcher.cost, MatchingCost::kCensus);
+  EXPECT_EQ(read.matcher.aggregation, Aggregation::kSgm8);
+  EXPECT_EQ(read.matcher.sgm_p2_gradient, 30);
 }
 
 TEST(StereoOptionsTest, RawMatchingSwitchesOffPrefilterSubpixelAndChecks) {

@@ -1,8 +1,10 @@
 // The CPU backend: prefilter + SadMatcher (the software fallback, and the reference the FPGA
-// backend must match bit for bit).
+// backend must match bit for bit), or CostVolumeMatcher for census costs and semi-global
+// aggregation.
 #pragma once
 
 #include "embedded_stereo/backends/stereo_backend.h"
+#include "embedded_stereo/core/cost_volume_matcher.h"
 #include "embedded_stereo/core/sad_matcher.h"
 
 namespace embedded_stereo {
@@ -18,6 +20,7 @@ class CpuBackend : public StereoBackend {
 
  private:
   SadMatcher matcher_;
+  CostVolumeMatcher cost_volume_matcher_;
   cv::Mat left_filtered_, right_filtered_;
 };
 

@@ -32,6 +32,10 @@ struct BackendCapabilities {
   std::vector<Prefilter> prefilters{Prefilter::kNone, Prefilter::kGaussian, Prefilter::kLoG,
                                     Prefilter::kSobelX};
   std::vector<Subpixel> subpixel{Subpixel::kOff, Subpixel::kEquiangular, Subpixel::kParabola};
+  std::vector<MatchingCost> costs{MatchingCost::kSad, MatchingCost::kCensus, MatchingCost::kCensusSad};
+  std::vector<Aggregation> aggregations{Aggregation::kWindow, Aggregation::kSgm4, Aggregation::kSgm8};
+  // Why costs or aggregations are limited (the refusal says it), e.g. what the FPGA core lacks.
+  std::string matching_limit;
 };
 
 // Settings a backend takes once, before configure(), by name (values as text): the FPGA

@@ -27,15 +27,37 @@ enum class Subpixel {
   kParabola,     // parabola fit
 };
 
+// Per-pixel matching cost. kSad is the thesis's; the census transform (Zabih and Woodfill 1994)
+// compares each pixel with its neighbours and so is blind to brightness and gain differences
+// between the cameras, which is what outdoor scenes need.
+enum class MatchingCost {
+  kSad,        // |L - R| of the prefiltered images
+  kCensus,     // Hamming distance of the census codes of the unfiltered images
+  kCensusSad,  // the sum of both (the prefilter's cap sets the SAD term's weight)
+};
+
+// How the per-pixel costs are aggregated before winner-take-all.
+enum class Aggregation {
+  kWindow,  // summed over the square window (block matching; the thesis's SAD path)
+  kSgm4,    // semi-global (Hirschmueller 2008) over 4 paths in one streaming pass: left to
+            // right, top down and the two downward diagonals (the variant FPGAs use)
+  kSgm8,    // semi-global over 8 paths (the 4 and their opposites; a second, backward pass)
+};
+
 // Names used by parameters, YAML and command-line flags ("none", "gaussian", "log", "xsobel";
-// "off", "equiangular", "parabola").
+// "off", "equiangular", "parabola"; "sad", "census", "census_sad"; "window", "sgm4", "sgm8").
 const char* toString(Prefilter p);
 const char* toString(Subpixel s);
+const char* toString(MatchingCost c);
+const char* toString(Aggregation a);
 Status parsePrefilter(const std::string& name, Prefilter* out);
 Status parseSubpixel(const std::string& name, Subpixel* out);
+Status parseMatchingCost(const std::string& name, MatchingCost* out);
+Status parseAggregation(const std::string& name, Aggregation* out);
 
 struct MatcherOptions {
-  // Side of the square SAD window, pixels. Odd, 3..21.
+  // Side of the square window the per-pixel costs are summed over, pixels. Odd, 3..21; 1 (no
+  // window: each pixel's own cost) is allowed with a census cost or semi-global aggregation.
   int window_size = 9;
   // Smallest disparity searched, pixels. Any integer in [-1024, 1024]; may be negative.
   int min_disparity = 0;
@@ -50,11 +72,42 @@ struct MatcherOptions {
   Subpixel subpixel = Subpixel::kEquiangular;
   // Worker threads for cv::parallel_for_; 0 = OpenCV's default (all cores), 1 = single thread.
   int threads = 0;
+
+  // Per-pixel cost and its aggregation. The defaults (SAD over the window) are the thesis's
+  // block matcher; any other choice runs the cost-volume matcher (cost_volume_matcher.h).
+  MatchingCost cost = MatchingCost::kSad;
+  Aggregation aggregation = Aggregation::kWindow;
+  // Census window, pixels: odd, 3..9 each, at most 65 pixels (a 64-bit code: 9x7 or 7x9).
+  int census_width = 9;
+  int census_height = 7;
+  // Semi-global penalties, in cost units: P1 for a disparity change of one pixel between
+  // neighbours on a path, P2 for a larger jump. 0 <= P1 < P2 <= 8191.
+  int sgm_p1 = 8;
+  int sgm_p2 = 96;
+  // P2 adapted to the image gradient: P2' = max(P1, P2 * g / (g + |I(p) - I(p - r)|)) with
+  // g = sgm_p2_gradient grey levels (P2 halves at a step of g), so that disparity jumps come
+  // cheaper at intensity edges. 0 = fixed P2. 0..255.
+  int sgm_p2_gradient = 0;
 };
 
 // The one validation of MatcherOptions used by nodelets, tools and tests. Returns an error
 // naming the offending field and the valid range; never adjusts a value.
 Status validate(const MatcherOptions& options);
+
+// True when the options are the thesis's SAD block matcher (SadMatcher), false when they need the
+// cost-volume matcher (a census cost or semi-global aggregation).
+inline bool usesBlockMatcher(const MatcherOptions& o) {
+  return o.cost == MatchingCost::kSad && o.aggregation == Aggregation::kWindow;
+}
+
+// Largest per-pixel cost of the options: census bits (census_width * census_height - 1), the
+// prefiltered images' range for SAD (2 * prefilter_cap after xsobel, else 255), or both summed.
+int maxPixelCost(const MatcherOptions& o);
+// Largest cost summed over the window: maxPixelCost * window_size^2. Also the cost the
+// cost-volume matcher gives a disparity that is not searched at a pixel.
+int maxWindowCost(const MatcherOptions& o);
+// Number of semi-global paths (0 for window aggregation).
+int sgmPaths(const MatcherOptions& o);
 
 // Largest disparity searched.
 inline int maxDisparity(const MatcherOptions& o) { return o.min_disparity + o.disparity_range - 1; }

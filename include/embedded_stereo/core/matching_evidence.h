@@ -51,6 +51,9 @@ struct MatchingEvidence {
 
   // Allocates every mandatory plane for a rows x cols image (no-op if already that size).
   void create(int rows, int cols);
+  // Marks rows [y0, y1) of every plane present as "no candidate" (invalid disparities,
+  // kMaxCost); the optional planes only when allocated.
+  void invalidateRows(int y0, int y1);
   cv::Size size() const { return best_disparity.size(); }
   // Float disparity in pixels (NaN invalid) from the fixed-point plane.
   void toFloatDisparity(cv::Mat* out) const;

@@ -11,8 +11,9 @@
 
 namespace embedded_stereo {
 
-// Matcher options of the disparity nodelet's parameters, parsed (prefilter, subpixel names)
-// and validated with core validate(); never adjusts a value. On error `options` is unchanged.
+// Matcher options of the disparity nodelet's parameters, parsed (prefilter, subpixel, cost,
+// aggregation names) and validated with core validate(); never adjusts a value. On error
+// `options` is unchanged.
 Status toMatcherOptions(const DisparityConfig& config, MatcherOptions* options);
 // Optional evidence planes the disparity nodelet is asked to compute
 // (evidence_small_window, evidence_texture).

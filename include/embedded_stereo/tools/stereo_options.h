@@ -57,8 +57,8 @@ Status loadOptionsYamlFile(const std::string& path, StereoOptions* options);
 // validate() of both parts.
 Status validate(const StereoOptions& options);
 
-// Plain winner-take-all SAD: no prefilter, no subpixel, every confidence check, the
-// min_confidence threshold and the fill off.
+// Plain winner-take-all SAD: the SAD cost over the window (at least 3x3), no prefilter, no
+// subpixel, every confidence check, the min_confidence threshold and the fill off.
 void setRawMatching(StereoOptions* options);
 
 // All options as flat YAML, one "name: value" line each, in table order (a value that YAML

@@ -27,6 +27,7 @@ Status evaluateDisparity(const cv::Mat& disparity, const cv::Mat& ground_truth,
       ++m.valid;
       const double error = std::abs(static_cast<double>(d[x]) - gt[x]);
       if (error > bad_threshold) ++m.bad;
+      if (isD1Bad(error, gt[x])) ++m.d1_bad;
       sum_abs += error;
       sum_sq += error * error;
     }
@@ -34,9 +35,11 @@ Status evaluateDisparity(const cv::Mat& disparity, const cv::Mat& ground_truth,
   if (m.evaluated > 0) {
     m.density = static_cast<double>(m.valid) / m.evaluated;
     m.bad_or_missing_rate = static_cast<double>(m.bad + m.evaluated - m.valid) / m.evaluated;
+    m.d1_or_missing_rate = static_cast<double>(m.d1_bad + m.evaluated - m.valid) / m.evaluated;
   }
   if (m.valid > 0) {
     m.bad_rate = static_cast<double>(m.bad) / m.valid;
+    m.d1_rate = static_cast<double>(m.d1_bad) / m.valid;
     m.mean_abs_error = sum_abs / m.valid;
     m.rms_error = std::sqrt(sum_sq / m.valid);
   }

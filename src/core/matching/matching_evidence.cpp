@@ -11,6 +11,17 @@ void MatchingEvidence::create(int rows, int cols) {
   right_disparity.create(rows, cols, CV_16SC1);
 }
 
+void MatchingEvidence::invalidateRows(int y0, int y1) {
+  const cv::Range rows(y0, y1);
+  if (!small_window_disparity.empty()) small_window_disparity.rowRange(rows).setTo(kInvalidDisparity16);
+  disparity.rowRange(rows).setTo(kInvalidDisparity16);
+  best_disparity.rowRange(rows).setTo(kInvalidDisparity16);
+  best_cost.rowRange(rows).setTo(kMaxCost);
+  second_disparity.rowRange(rows).setTo(kInvalidDisparity16);
+  second_cost.rowRange(rows).setTo(kMaxCost);
+  right_disparity.rowRange(rows).setTo(kInvalidDisparity16);
+}
+
 void MatchingEvidence::toFloatDisparity(cv::Mat* out) const {
   out->create(disparity.size(), CV_32FC1);
   const float scale = 1.0f / kSubpixelScale;

@@ -30,12 +30,7 @@ void referencePass(const cv::Mat& left, const cv::Mat& right, const MatcherOptio
   const int W = left.cols, H = left.rows, r = window / 2;
   const int dmin = o.min_disparity, D = o.disparity_range;
   e->create(H, W);
-  e->disparity.setTo(kInvalidDisparity16);
-  e->best_disparity.setTo(kInvalidDisparity16);
-  e->best_cost.setTo(kMaxCost);
-  e->second_disparity.setTo(kInvalidDisparity16);
-  e->second_cost.setTo(kMaxCost);
-  e->right_disparity.setTo(kInvalidDisparity16);
+  e->invalidateRows(0, H);
   if (small) {
     small->create(H, W, CV_16SC1);
     small->setTo(kInvalidDisparity16);

@@ -157,21 +157,6 @@ Status checkMatchingInput(const cv::Mat& left, const cv::Mat& right, int window_
   return Status::Ok();
 }
 
-namespace {
-
-void fillInvalidRows(MatchingEvidence* e, int y0, int y1) {
-  for (int y = y0; y < y1; ++y) {
-    if (!e->small_window_disparity.empty()) e->small_window_disparity.row(y).setTo(kInvalidDisparity16);
-    e->disparity.row(y).setTo(kInvalidDisparity16);
-    e->best_disparity.row(y).setTo(kInvalidDisparity16);
-    e->best_cost.row(y).setTo(kMaxCost);
-    e->second_disparity.row(y).setTo(kInvalidDisparity16);
-    e->second_cost.row(y).setTo(kMaxCost);
-    e->right_disparity.row(y).setTo(kInvalidDisparity16);
-  }
-}
-
-}  // namespace
 
 // The matching pass over prepared images into `out` (with the small window if asked).
 static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Mat& right,
@@ -238,8 +223,8 @@ static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Ma
   base.out = out;
   const simd::StripeKernel kernel = ws->wide ? ws->kernels->match16 : ws->kernels->match8;
 
-  fillInvalidRows(out, 0, r);
-  fillInvalidRows(out, left.rows - r, left.rows);
+  out->invalidateRows(0, r);
+  out->invalidateRows(left.rows - r, left.rows);
   auto body = [&](const cv::Range& range) {
     for (int s = range.start; s < range.end; ++s) {
       simd::KernelArgs args = base;

@@ -114,97 +114,19 @@ struct TopTwo {
   }
 };
 
+// Minimum searches over the lanes of cost vectors, shared by the SAD and cost-volume kernels.
+// `iota` holds the lane numbers 0 .. nlanes - 1.
 template <typename V>
-struct StripeMatcher {
+struct LaneSearch {
   using Ops = LaneOps<V>;
   using Lane = typename Ops::Lane;
-  using Pixel = typename Ops::Pixel;
-  using PixelVec = typename Ops::PixelVec;
-  static constexpr int L = V::nlanes;  // cost lanes; a block of 2L lanes is one pixel vector
-
-  const KernelArgs& a;
-  Lane* column_sums;
-  Lane* window_sums;
-  Lane* small_column_sums;  // the window 2 smaller, when a.small_window
-  Lane* small_window_sums;
-  Lane* right_cost;
-  Lane* right_index;
-  int W, r, D, Dp, dmax, right_length;
   V iota;
 
-  StripeMatcher(const KernelArgs& args, const StripeBuffers& b)
-      : a(args),
-        column_sums(static_cast<Lane*>(b.column_sums) + args.padded_range),  // after column -1
-        window_sums(static_cast<Lane*>(b.window_sums)),
-        small_column_sums(static_cast<Lane*>(b.small_column_sums) + args.padded_range),
-        small_window_sums(static_cast<Lane*>(b.small_window_sums)),
-        right_cost(static_cast<Lane*>(b.right_cost)),
-        right_index(static_cast<Lane*>(b.right_index)),
-        W(args.width),
-        r(args.radius),
-        D(args.range),
-        Dp(args.padded_range),
-        dmax(args.min_disparity + args.range - 1),
-        right_length(b.right_length) {
-    Lane lanes[L];
-    for (int i = 0; i < L; ++i) lanes[i] = static_cast<Lane>(i);
+  LaneSearch() {
+    Lane lanes[V::nlanes];
+    for (int i = 0; i < V::nlanes; ++i) lanes[i] = static_cast<Lane>(i);
     iota = cv::vx_load(lanes);
   }
-
-  // Right-image row such that row[x + j] is R(x - d) for lane j.
-  const Pixel* rightRow(int y) const {
-    return a.right_padded->ptr<Pixel>(y) + a.right_pad - dmax;
-  }
-
-  // Lanes j, j+L of |L(x) - R(x - d)| for one row (l: L(x) in every lane).
-  static void absDiff(const PixelVec& l, const Pixel* right, V* lo, V* hi) {
-    cv::v_expand(cv::v_absdiff(l, cv::vx_load(right)), *lo, *hi);
-  }
-
-  // sums = sum of |L - R| over rows y_first .. y_last, for every column (and column -1 = 0).
-  void initColumns(Lane* sums, int y_first, int y_last) {
-    std::fill(sums - Dp, sums + static_cast<size_t>(W) * Dp, Lane(0));
-    for (int y = y_first; y <= y_last; ++y) {
-      const Pixel* l = a.left->ptr<Pixel>(y);
-      const Pixel* rr = rightRow(y);
-      for (int x = 0; x < W; ++x) {
-        Lane* cs = sums + static_cast<size_t>(x) * Dp;
-        const PixelVec lx = Ops::allPixels(l[x]);
-        for (int j = 0; j < Dp; j += 2 * L) {
-          V lo, hi;
-          absDiff(lx, rr + x + j, &lo, &hi);
-          cv::v_store(cs + j, Ops::add(cv::vx_load(cs + j), lo));
-          cv::v_store(cs + j + L, Ops::add(cv::vx_load(cs + j + L), hi));
-        }
-      }
-    }
-  }
-
-  // Rows entering (y + r) and leaving (y - r - 1) the window of centre row y.
-  struct RowPair {
-    const Pixel *left_in, *left_out, *right_in, *right_out;
-  };
-
-  // The left pixels of column x entering and leaving the window, in every lane.
-  struct ColumnPixels {
-    PixelVec in, out;
-  };
-  static ColumnPixels columnPixels(const RowPair& rows, int x) {
-    return {Ops::allPixels(rows.left_in[x]), Ops::allPixels(rows.left_out[x])};
-  }
-
-  // Moves lanes j .. j + 2L of column x of column_sums down one row.
-  static void slideColumn(const ColumnPixels& p, RowPair rows, int x, int j, Lane* cs, V* c0, V* c1) {
-    V i0, i1, o0, o1;
-    absDiff(p.in, rows.right_in + x + j, &i0, &i1);
-    absDiff(p.out, rows.right_out + x + j, &o0, &o1);
-    *c0 = Ops::sub(Ops::add(cv::vx_load(cs + j), i0), o0);
-    *c1 = Ops::sub(Ops::add(cv::vx_load(cs + j + L), i1), o1);
-    cv::v_store(cs + j, *c0);
-    cv::v_store(cs + j + L, *c1);
-  }
-
-  static Cost toCost(Lane c) { return c == Ops::kMax ? kMaxCost : static_cast<Cost>(c); }
 
   // Lowest cost over lanes, ties to the highest lane index; -1 if every lane is kMax.
   // (The index search is a minimum over inverted indices: unsigned minimum reductions are the
@@ -263,6 +185,98 @@ struct StripeMatcher {
     *j2 = argmin(cost2, index2, second_cost);
     return jb;
   }
+
+};
+
+template <typename V>
+struct StripeMatcher {
+  using Ops = LaneOps<V>;
+  using Lane = typename Ops::Lane;
+  using Pixel = typename Ops::Pixel;
+  using PixelVec = typename Ops::PixelVec;
+  static constexpr int L = V::nlanes;  // cost lanes; a block of 2L lanes is one pixel vector
+
+  const KernelArgs& a;
+  Lane* column_sums;
+  Lane* window_sums;
+  Lane* small_column_sums;  // the window 2 smaller, when a.small_window
+  Lane* small_window_sums;
+  Lane* right_cost;
+  Lane* right_index;
+  int W, r, D, Dp, dmax, right_length;
+  LaneSearch<V> search;
+  V iota;
+
+  StripeMatcher(const KernelArgs& args, const StripeBuffers& b)
+      : a(args),
+        column_sums(static_cast<Lane*>(b.column_sums) + args.padded_range),  // after column -1
+        window_sums(static_cast<Lane*>(b.window_sums)),
+        small_column_sums(static_cast<Lane*>(b.small_column_sums) + args.padded_range),
+        small_window_sums(static_cast<Lane*>(b.small_window_sums)),
+        right_cost(static_cast<Lane*>(b.right_cost)),
+        right_index(static_cast<Lane*>(b.right_index)),
+        W(args.width),
+        r(args.radius),
+        D(args.range),
+        Dp(args.padded_range),
+        dmax(args.min_disparity + args.range - 1),
+        right_length(b.right_length),
+        iota(search.iota) {}
+
+  // Right-image row such that row[x + j] is R(x - d) for lane j.
+  const Pixel* rightRow(int y) const {
+    return a.right_padded->ptr<Pixel>(y) + a.right_pad - dmax;
+  }
+
+  // Lanes j, j+L of |L(x) - R(x - d)| for one row (l: L(x) in every lane).
+  static void absDiff(const PixelVec& l, const Pixel* right, V* lo, V* hi) {
+    cv::v_expand(cv::v_absdiff(l, cv::vx_load(right)), *lo, *hi);
+  }
+
+  // sums = sum of |L - R| over rows y_first .. y_last, for every column (and column -1 = 0).
+  void initColumns(Lane* sums, int y_first, int y_last) {
+    std::fill(sums - Dp, sums + static_cast<size_t>(W) * Dp, Lane(0));
+    for (int y = y_first; y <= y_last; ++y) {
+      const Pixel* l = a.left->ptr<Pixel>(y);
+      const Pixel* rr = rightRow(y);
+      for (int x = 0; x < W; ++x) {
+        Lane* cs = sums + static_cast<size_t>(x) * Dp;
+        const PixelVec lx = Ops::allPixels(l[x]);
+        for (int j = 0; j < Dp; j += 2 * L) {
+          V lo, hi;
+          absDiff(lx, rr + x + j, &lo, &hi);
+          cv::v_store(cs + j, Ops::add(cv::vx_load(cs + j), lo));
+          cv::v_store(cs + j + L, Ops::add(cv::vx_load(cs + j + L), hi));
+        }
+      }
+    }
+  }
+
+  // Rows entering (y + r) and leaving (y - r - 1) the window of centre row y.
+  struct RowPair {
+    const Pixel *left_in, *left_out, *right_in, *right_out;
+  };
+
+  // The left pixels of column x entering and leaving the window, in every lane.
+  struct ColumnPixels {
+    PixelVec in, out;
+  };
+  static ColumnPixels columnPixels(const RowPair& rows, int x) {
+    return {Ops::allPixels(rows.left_in[x]), Ops::allPixels(rows.left_out[x])};
+  }
+
+  // Moves lanes j .. j + 2L of column x of column_sums down one row.
+  static void slideColumn(const ColumnPixels& p, RowPair rows, int x, int j, Lane* cs, V* c0, V* c1) {
+    V i0, i1, o0, o1;
+    absDiff(p.in, rows.right_in + x + j, &i0, &i1);
+    absDiff(p.out, rows.right_out + x + j, &o0, &o1);
+    *c0 = Ops::sub(Ops::add(cv::vx_load(cs + j), i0), o0);
+    *c1 = Ops::sub(Ops::add(cv::vx_load(cs + j + L), i1), o1);
+    cv::v_store(cs + j, *c0);
+    cv::v_store(cs + j + L, *c1);
+  }
+
+  static Cost toCost(Lane c) { return c == Ops::kMax ? kMaxCost : static_cast<Cost>(c); }
 
   // Output rows of one centre row.
   struct RowOutput {
@@ -358,14 +372,14 @@ struct StripeMatcher {
     }
     Lane best_cost, second_cost;
     int j2;
-    const int jb = bestTwo(top, &best_cost, &j2, &second_cost);
+    const int jb = search.bestTwo(top, &best_cost, &j2, &second_cost);
     if (jb < 0) {
       writeInvalid(out, x);
       return;
     }
     if (kSmall) {
       Lane small_min;
-      out.small[x] = static_cast<int16_t>(dmax - argmin(small_cost, Ops::add(small_start, iota), &small_min));
+      out.small[x] = static_cast<int16_t>(dmax - search.argmin(small_cost, Ops::add(small_start, iota), &small_min));
     }
     const int d = dmax - jb;
     out.best[x] = static_cast<int16_t>(d);

@@ -13,6 +13,15 @@ Status toMatcherOptions(const DisparityConfig& config, MatcherOptions* options) 
   status = parseSubpixel(config.subpixel, &parsed.subpixel);
   if (!status) return status;
   parsed.threads = config.threads;
+  status = parseMatchingCost(config.cost, &parsed.cost);
+  if (!status) return status;
+  status = parseAggregation(config.aggregation, &parsed.aggregation);
+  if (!status) return status;
+  parsed.census_width = config.census_width;
+  parsed.census_height = config.census_height;
+  parsed.sgm_p1 = config.sgm_p1;
+  parsed.sgm_p2 = config.sgm_p2;
+  parsed.sgm_p2_gradient = config.sgm_p2_gradient;
   status = validate(parsed);
   if (!status) return status;
   *options = parsed;

@@ -128,7 +128,9 @@ std::vector<std::string> runPlots(const EvaluateArguments& a, std::ostream& out)
 
 const char* kNotes =
     "<p>Rates: <b>bad&gt;1</b> is the Middlebury v2 rate (|d &minus; gt| &gt; 1 px, a missing "
-    "pixel counts as bad); <b>among valid</b> counts only pixels with a disparity. "
+    "pixel counts as bad); <b>D1</b> is KITTI 2015's rate (|d &minus; gt| &gt; 3 px and &gt; 5 % "
+    "of gt, a missing pixel counts as bad); <b>among valid</b> counts only pixels with a "
+    "disparity. "
     "<b>thesis count</b>: pixels with known ground truth and |d &minus; gt| &ge; 1 px (thesis "
     "Tables 5-x, 6-x). Full tables: metrics.csv / metrics.json, confidence.csv, "
     "sparsification.csv, error_profile.csv, window_sweep.csv.</p>";
@@ -143,10 +145,11 @@ std::string evaluateUsage() {
          "                [--bag FILE.bag [--topic /stereo/disparity] [--cx-offset PX] [--max-frames N]]\n"
          "                [--disparity FILE.pfm|FILE.png ...]   (recorded maps; one scene only)\n"
          "       evaluate --thesis-tables TSUKUBA_DIR --output DIR   (writes DIR/thesis_reproduction.md)\n"
-         "Scene folders hold scene.yaml (as ../shared/data/middlebury/*). Configurations: the\n"
-         "built-ins (sad7_plain, defaults, sad7_minwindow_nearest, opencv_bm, opencv_sgbm) and one\n"
-         "per --config preset (keys: the option names of stereo_match --help). Writes metrics.csv,\n"
-         "metrics.json, confidence.csv, sparsification.csv, error_profile.csv, window_sweep.csv,\n"
+         "Scene folders hold scene.yaml (as ../shared/data/middlebury/* and outdoor/*).\n"
+         "Configurations: the built-ins (sad7_plain, defaults, sad7_minwindow_nearest, opencv_bm,\n"
+         "opencv_sgbm) and one per --config preset (keys: the option names of stereo_match\n"
+         "--help). Writes metrics.csv, metrics.json (Middlebury bad rates and KITTI's D1 per\n"
+         "region), confidence.csv, sparsification.csv, error_profile.csv, window_sweep.csv,\n"
          "images/, ply/, plots/ and report.html into --output.\n";
 }
 

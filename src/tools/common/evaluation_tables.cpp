@@ -14,9 +14,9 @@ std::string number(double v) {
   return s.str();
 }
 
-// Middlebury + thesis columns of one RegionEvaluation.
+// Middlebury + KITTI D1 + thesis columns of one RegionEvaluation.
 const char* kRegionColumns =
-    "pixels,valid,density,bad_0.5,bad_1,bad_2,bad_valid_0.5,bad_valid_1,bad_valid_2,"
+    "pixels,valid,density,bad_0.5,bad_1,bad_2,bad_valid_0.5,bad_valid_1,bad_valid_2,d1,d1_valid,"
     "mean_abs_error,rms_error,thesis_count,thesis_sum,thesis_sum_squares,thesis_missing";
 
 std::string regionValues(const RegionEvaluation& e) {
@@ -25,6 +25,7 @@ std::string regionValues(const RegionEvaluation& e) {
   s << m.evaluated << "," << m.valid << "," << number(m.density);
   for (const auto& t : e.at_threshold) s << "," << number(t.bad_or_missing_rate);
   for (const auto& t : e.at_threshold) s << "," << number(t.bad_rate);
+  s << "," << number(m.d1_or_missing_rate) << "," << number(m.d1_rate);
   s << "," << number(m.mean_abs_error) << "," << number(m.rms_error) << "," << e.thesis.count
     << "," << e.thesis.sum << "," << e.thesis.sum_squares << "," << e.thesis.missing;
   return s.str();
@@ -53,7 +54,8 @@ std::string regionJson(const RegionEvaluation& e) {
     s << (i ? ", " : "") << "\"" << number(kBadPixelThresholds[i])
       << "\": " << number(e.at_threshold[i].bad_rate);
   }
-  s << "}, \"mean_abs_error\": " << number(m.mean_abs_error)
+  s << "}, \"d1\": " << number(m.d1_or_missing_rate) << ", \"d1_valid\": " << number(m.d1_rate)
+    << ", \"mean_abs_error\": " << number(m.mean_abs_error)
     << ", \"rms_error\": " << number(m.rms_error) << ", \"thesis\": {\"count\": " << e.thesis.count
     << ", \"sum\": " << e.thesis.sum << ", \"sum_squares\": " << e.thesis.sum_squares
     << ", \"missing\": " << e.thesis.missing << "}";
@@ -77,8 +79,9 @@ Status writeEvaluationTables(const EvaluationTables& tables, const std::string& 
   std::ostringstream csv, json;
   csv << "scene,configuration,region," << kRegionColumns << ",milliseconds\n";
   json << "{\n  \"bad_definition\": \"bad: |d - gt| > threshold px or missing (Middlebury v2); "
-          "bad_valid: among valid pixels; thesis: count of |d - gt| >= 1 px, sum and sum of "
-          "squares of round(16 |d - gt|) over those\",\n  \"metrics\": [\n";
+          "bad_valid: among valid pixels; d1: |d - gt| > 3 px and > 5 % of gt, or missing "
+          "(KITTI 2015 D1); d1_valid: D1 among valid pixels; thesis: count of |d - gt| >= 1 px, "
+          "sum and sum of squares of round(16 |d - gt|) over those\",\n  \"metrics\": [\n";
   for (size_t i = 0; i < tables.metrics.size(); ++i) {
     const MetricRow& r = tables.metrics[i];
     csv << r.scene << "," << r.configuration << "," << r.region << ","

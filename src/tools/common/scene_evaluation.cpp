@@ -183,7 +183,8 @@ Status evaluateScene(const PreparedScene& s, const std::vector<EvaluationConfigu
   std::ostringstream summary;
   summary << "<table><tr><th>configuration</th><th>density nonocc %</th><th>bad&gt;1 nonocc %"
              "</th><th>bad&gt;1 among valid nonocc %</th><th>bad&gt;1 all %</th><th>bad&gt;1 disc %"
-             "</th><th>thesis count</th><th>ms</th></tr>\n";
+             "</th><th>D1 nonocc %</th><th>D1 among valid nonocc %</th><th>D1 all %</th>"
+             "<th>thesis count</th><th>ms</th></tr>\n";
   int succeeded = 0;
   for (const EvaluationConfiguration& c : configurations) {
     EvaluationRun run;
@@ -214,12 +215,16 @@ Status evaluateScene(const PreparedScene& s, const std::vector<EvaluationConfigu
             << percent(nonocc->at(1.0).bad_rate) << "</td><td>"
             << percent(all->at(1.0).bad_or_missing_rate) << "</td><td>"
             << percent(disc->at(1.0).bad_or_missing_rate) << "</td><td>"
+            << percent(nonocc->at(1.0).d1_or_missing_rate) << "</td><td>"
+            << percent(nonocc->at(1.0).d1_rate) << "</td><td>"
+            << percent(all->at(1.0).d1_or_missing_rate) << "</td><td>"
             << find("known")->thesis.count << "</td><td>" << std::fixed << std::setprecision(1)
             << run.milliseconds << "</td></tr>\n";
     log << "  " << s.scene.name << " / " << c.name << ": bad>1 nonocc "
         << percent(nonocc->at(1.0).bad_or_missing_rate) << " % (valid: "
         << percent(nonocc->at(1.0).bad_rate) << " %, density " << percent(nonocc->density())
-        << " %), thesis count " << find("known")->thesis.count << "\n";
+        << " %), D1 nonocc " << percent(nonocc->at(1.0).d1_or_missing_rate) << " % (valid: "
+        << percent(nonocc->at(1.0).d1_rate) << " %), thesis count " << find("known")->thesis.count << "\n";
     st = writeImages(s, c.name, run, out, report);
     if (!st.ok()) return st;
     addSparsification(s, c.name, "output", run.disparity, run.confidence, tables);

@@ -78,7 +78,8 @@ OptionField enumOption(const char* name, const char* help, Status (*parse)(const
 std::vector<OptionField> makeTable() {
   std::vector<OptionField> t;
   // ---- matcher (MatcherOptions) ----
-  t.push_back(intOption("window_size", "side of the square SAD window, pixels (odd, 3..21)",
+  t.push_back(intOption("window_size",
+                        "side of the square window, pixels (odd, 3..21; 1 with census or sgm)",
                         [](auto& o) -> auto& { return o.matcher.window_size; }));
   t.push_back(intOption("min_disparity", "smallest disparity searched, pixels (may be negative)",
                         [](auto& o) -> auto& { return o.matcher.min_disparity; }));
@@ -92,6 +93,22 @@ std::vector<OptionField> makeTable() {
                                    &toString, [](auto& o) -> auto& { return o.matcher.subpixel; }));
   t.push_back(intOption("threads", "worker threads (0 = all cores, 1 = single thread)",
                         [](auto& o) -> auto& { return o.matcher.threads; }));
+  t.push_back(enumOption<MatchingCost>("cost", "sad | census | census_sad", &parseMatchingCost,
+                                       &toString, [](auto& o) -> auto& { return o.matcher.cost; }));
+  t.push_back(enumOption<Aggregation>("aggregation", "window | sgm4 | sgm8", &parseAggregation,
+                                      &toString,
+                                      [](auto& o) -> auto& { return o.matcher.aggregation; }));
+  t.push_back(intOption("census_width", "census window width, pixels (odd, 3..9; w x h <= 65)",
+                        [](auto& o) -> auto& { return o.matcher.census_width; }));
+  t.push_back(intOption("census_height", "census window height, pixels (odd, 3..9; w x h <= 65)",
+                        [](auto& o) -> auto& { return o.matcher.census_height; }));
+  t.push_back(intOption("sgm_p1", "semi-global penalty of a 1-pixel disparity step (0 <= p1 < p2)",
+                        [](auto& o) -> auto& { return o.matcher.sgm_p1; }));
+  t.push_back(intOption("sgm_p2", "semi-global penalty of a larger step (p1 < p2 <= 8191)",
+                        [](auto& o) -> auto& { return o.matcher.sgm_p2; }));
+  t.push_back(intOption("sgm_p2_gradient",
+                        "grey-level step at which P2 halves, 0..255 (0 = fixed P2)",
+                        [](auto& o) -> auto& { return o.matcher.sgm_p2_gradient; }));
   // ---- confidence checks (ConfidenceOptions) ----
   t.push_back(boolOption("left_right_check", "left-right consistency check (true | false)",
                          [](auto& o) -> auto& { return o.confidence.left_right_check; }));
@@ -236,6 +253,9 @@ Status validate(const StereoOptions& options) {
 }
 
 void setRawMatching(StereoOptions* options) {
+  options->matcher.cost = MatchingCost::kSad;
+  options->matcher.aggregation = Aggregation::kWindow;
+  options->matcher.window_size = std::max(3, options->matcher.window_size);  // SAD needs 3..21
   options->matcher.prefilter = Prefilter::kNone;
   options->matcher.subpixel = Subpixel::kOff;
   options->confidence.left_right_check = false;

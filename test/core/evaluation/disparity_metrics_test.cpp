@@ -31,6 +31,57 @@ TEST(DisparityMetricsTest, CountsBadValidAndEvaluatedPixels) {
   EXPECT_DOUBLE_EQ(m.bad_or_missing_rate, 4.0 / 7.0);
   EXPECT_DOUBLE_EQ(m.mean_abs_error, (0 + 0.5 + 1 + 1.25 + 3) / 5.0);
   EXPECT_NEAR(m.rms_error, std::sqrt((0.25 + 1 + 1.5625 + 9) / 5.0), 1e-12);
+  // D1 needs an error above 3 px: the largest here is exactly 3.
+  EXPECT_EQ(m.d1_bad, 0);
+  EXPECT_EQ(m.d1_rate, 0.0);
+  EXPECT_DOUBLE_EQ(m.d1_or_missing_rate, 2.0 / 7.0);  // the two invalid pixels
+}
+
+// KITTI's D1: bad when |d - gt| > 3 px AND |d - gt| > 5 % of gt.
+struct D1Row {
+  cv::Mat disparity = (cv::Mat_<float>(1, 10) << 104.0f, 106.0f, 105.0f, 23.5f, 22.9f, 17.0f,
+                       16.5f, kNaN, 50.0f, 209.0f);
+  cv::Mat gt = (cv::Mat_<float>(1, 10) << 100, 100, 100, 20, 20, 20, 20, 20, 0, 200);
+};
+
+TEST(DisparityMetricsTest, D1NeedsBothThreePixelsAndFivePercent) {
+  D1Row r;
+  DisparityMetrics m;
+  ASSERT_TRUE(evaluateDisparity(r.disparity, r.gt, cv::Mat(), 1.0, &m).ok());
+  EXPECT_EQ(m.evaluated, 9);  // pixel 8 has unknown ground truth
+  EXPECT_EQ(m.valid, 8);      // pixel 7 is NaN
+  // gt 100: 104 good (4 <= 5 % of 100), 106 bad (6 > 5), 105 good (5 is not > 5);
+  // gt 20: 23.5 bad (3.5 > 3 and > 1), 22.9 good (2.9 <= 3), 17 good (3 is not > 3),
+  // 16.5 bad (3.5, below gt); gt 200: 209 good (9 <= 10).
+  EXPECT_EQ(m.d1_bad, 3);
+  EXPECT_DOUBLE_EQ(m.d1_rate, 3.0 / 8.0);
+  EXPECT_DOUBLE_EQ(m.d1_or_missing_rate, (3.0 + 1.0) / 9.0);
+  // The > 1 px count of the same pixels, for contrast: every valid pixel's error exceeds 1.
+  EXPECT_EQ(m.bad, 8);
+  EXPECT_TRUE(isD1Bad(6.0, 100.0));
+  EXPECT_FALSE(isD1Bad(4.0, 100.0));
+  EXPECT_TRUE(isD1Bad(3.5, 20.0));
+  EXPECT_FALSE(isD1Bad(2.9, 20.0));
+}
+
+TEST(DisparityMetricsTest, D1IsIndependentOfTheBadThreshold) {
+  D1Row r;
+  for (double threshold : {0.0, 1.0, 2.0, 4.0, 100.0}) {
+    DisparityMetrics m;
+    ASSERT_TRUE(evaluateDisparity(r.disparity, r.gt, cv::Mat(), threshold, &m).ok());
+    EXPECT_EQ(m.d1_bad, 3) << threshold;
+    EXPECT_DOUBLE_EQ(m.d1_rate, 3.0 / 8.0) << threshold;
+    EXPECT_DOUBLE_EQ(m.d1_or_missing_rate, 4.0 / 9.0) << threshold;
+  }
+  // A mask restricts D1 like every other count: pixels 1 (bad), 2 (good), 7 (missing).
+  const cv::Mat mask = (cv::Mat_<uchar>(1, 10) << 0, 255, 255, 0, 0, 0, 0, 255, 255, 0);
+  DisparityMetrics m;
+  ASSERT_TRUE(evaluateDisparity(r.disparity, r.gt, mask, 1.0, &m).ok());
+  EXPECT_EQ(m.evaluated, 3);
+  EXPECT_EQ(m.valid, 2);
+  EXPECT_EQ(m.d1_bad, 1);
+  EXPECT_DOUBLE_EQ(m.d1_rate, 1.0 / 2.0);
+  EXPECT_DOUBLE_EQ(m.d1_or_missing_rate, 2.0 / 3.0);
 }
 
 TEST(DisparityMetricsTest, ThresholdChangesOnlyTheBadCount) {
@@ -62,6 +113,9 @@ TEST(DisparityMetricsTest, EmptyRegionGivesZeroRates) {
   EXPECT_EQ(m.evaluated, 0);
   EXPECT_EQ(m.density, 0.0);
   EXPECT_EQ(m.bad_rate, 0.0);
+  EXPECT_EQ(m.d1_bad, 0);
+  EXPECT_EQ(m.d1_rate, 0.0);
+  EXPECT_EQ(m.d1_or_missing_rate, 0.0);
 }
 
 TEST(DisparityMetricsTest, RejectsBadInputWithAReason) {

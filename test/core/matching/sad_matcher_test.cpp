@@ -5,6 +5,7 @@
 
 #include "embedded_stereo/core/sad_matcher.h"
 #include "../../support/test_data.h"
+#include "evidence_checks.h"
 
 namespace embedded_stereo {
 namespace {
@@ -28,29 +29,9 @@ cv::Mat shiftedCopy(const cv::Mat& left, int shift, unsigned seed) {
   return right;
 }
 
-void expectPlaneEqual(const cv::Mat& a, const cv::Mat& b, const char* name, const std::string& what) {
-  ASSERT_EQ(a.size(), b.size()) << name;
-  ASSERT_EQ(a.type(), b.type()) << name;
-  cv::Mat diff;
-  cv::compare(a, b, diff, cv::CMP_NE);
-  const int n = cv::countNonZero(diff);
-  if (n > 0) {
-    std::vector<cv::Point> where;
-    cv::findNonZero(diff, where);
-    const cv::Point p = where.front();
-    ADD_FAILURE() << name << " differs at " << n << " pixels, first (" << p.x << "," << p.y
-                  << ") for " << what;
-  }
-}
+using testing_support::expectPlaneEqual;
 
-void expectSameEvidence(const MatchingEvidence& got, const MatchingEvidence& ref, const std::string& what) {
-  expectPlaneEqual(got.best_disparity, ref.best_disparity, "best_disparity", what);
-  expectPlaneEqual(got.best_cost, ref.best_cost, "best_cost", what);
-  expectPlaneEqual(got.second_disparity, ref.second_disparity, "second_disparity", what);
-  expectPlaneEqual(got.second_cost, ref.second_cost, "second_cost", what);
-  expectPlaneEqual(got.right_disparity, ref.right_disparity, "right_disparity", what);
-  expectPlaneEqual(got.disparity, ref.disparity, "disparity", what);
-}
+using testing_support::expectSameEvidence;
 
 struct Case {
   int rows, cols, window, min_disparity, range, type;
