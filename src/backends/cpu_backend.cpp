@@ -25,21 +25,20 @@ Status CpuBackend::compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
                            MatchingEvidence* evidence) {
   Status s = checkMatchingInput(left_grey, right_grey, options().window_size);
   if (!s.ok()) return s;
-  if (!usesBlockMatcher(options())) {
+  if (usesBlockMatcher(options())) {
+    // The filtered images are the inputs themselves without a prefilter, else views of the
+    // buffers below: the buffers never alias an input (the caller may free it after the frame).
+    const cv::Mat left = applyPrefilter(left_grey, options().prefilter, options().prefilter_cap,
+                                        &left_filtered_);
+    const cv::Mat right = applyPrefilter(right_grey, options().prefilter, options().prefilter_cap,
+                                         &right_filtered_);
+    s = matcher_.compute(left, right, evidence);
+  } else {
     // Census and semi-global: the matcher prefilters (SAD) and transforms (census) itself.
     s = cost_volume_matcher_.compute(left_grey, right_grey, evidence);
-    if (!s.ok()) return s;
-    if (request().texture) computeWindowVariance(left_grey, options().window_size, &evidence->texture);
-    return Status::Ok();
   }
-  // The filtered images are the inputs themselves without a prefilter, else views of the
-  // buffers below: the buffers never alias an input (the caller may free it after the frame).
-  const cv::Mat left = applyPrefilter(left_grey, options().prefilter, options().prefilter_cap,
-                                      &left_filtered_);
-  const cv::Mat right = applyPrefilter(right_grey, options().prefilter, options().prefilter_cap,
-                                       &right_filtered_);
-  s = matcher_.compute(left, right, evidence);
   if (!s.ok()) return s;
+  // Texture describes the scene, not the prefilter: from the unfiltered image.
   if (request().texture) computeWindowVariance(left_grey, options().window_size, &evidence->texture);
   return Status::Ok();
 }

@@ -138,11 +138,7 @@ Status FpgaBackend::compute(const cv::Mat& left, const cv::Mat& right, MatchingE
         ++s.frames_device;
         s.last_report = report;
         lock.unlock();
-        evidence->min_disparity = o.min_disparity;
-        evidence->disparity_range = o.disparity_range;
-        evidence->window_size = o.window_size;
-        evidence->subpixel = o.subpixel != Subpixel::kOff;
-        evidence->backend = "fpga";
+        evidence->setProducer(o, "fpga");
         evidence->small_window_disparity.release();
         if (request().texture) {
           computeWindowVariance(left, o.window_size, &evidence->texture);

@@ -4,6 +4,7 @@
 
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/core/cost_volume_matcher.h"
+#include "../support/evidence_checks.h"
 #include "../support/test_data.h"
 
 namespace embedded_stereo {
@@ -24,16 +25,7 @@ MatcherOptions options(Prefilter prefilter) {
   return o;
 }
 
-void expectSameEvidence(const MatchingEvidence& a, const MatchingEvidence& b, const std::string& what) {
-  const std::pair<const cv::Mat*, const cv::Mat*> planes[] = {
-      {&a.disparity, &b.disparity},         {&a.best_disparity, &b.best_disparity},
-      {&a.best_cost, &b.best_cost},         {&a.second_disparity, &b.second_disparity},
-      {&a.second_cost, &b.second_cost},     {&a.right_disparity, &b.right_disparity}};
-  for (const auto& p : planes) {
-    ASSERT_EQ(p.first->size(), p.second->size()) << what;
-    EXPECT_EQ(cv::norm(*p.first, *p.second, cv::NORM_INF), 0) << what;
-  }
-}
+using testing_support::expectSameEvidence;
 
 // Frame 1 without prefilter on images the caller owns (headers on its memory, like a ROS
 // message's buffer), then frame 2 with each prefilter: frame 1's images stay untouched and

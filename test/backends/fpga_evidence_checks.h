@@ -8,9 +8,8 @@
 
 #include <algorithm>
 #include <random>
-#include <string>
-#include <utility>
 
+#include "../support/evidence_checks.h"
 #include "../support/test_data.h"
 #include "embedded_stereo/core/matching_evidence.h"
 
@@ -33,32 +32,8 @@ void makePair(int width, int height, int shift, unsigned seed, cv::Mat* left, cv
   }
 }
 
-void expectSameEvidence(const MatchingEvidence& fpga, const MatchingEvidence& cpu, const std::string& what) {
-  const std::pair<const char*, std::pair<const cv::Mat*, const cv::Mat*>> planes[] = {
-      {"disparity", {&fpga.disparity, &cpu.disparity}},
-      {"best_disparity", {&fpga.best_disparity, &cpu.best_disparity}},
-      {"best_cost", {&fpga.best_cost, &cpu.best_cost}},
-      {"second_disparity", {&fpga.second_disparity, &cpu.second_disparity}},
-      {"second_cost", {&fpga.second_cost, &cpu.second_cost}},
-      {"right_disparity", {&fpga.right_disparity, &cpu.right_disparity}}};
-  for (const auto& p : planes) {
-    const cv::Mat& a = *p.second.first;
-    const cv::Mat& b = *p.second.second;
-    ASSERT_EQ(a.size(), b.size()) << what << ": " << p.first;
-    ASSERT_EQ(a.type(), b.type()) << what << ": " << p.first;
-    cv::Mat differ;
-    cv::compare(a, b, differ, cv::CMP_NE);
-    const int n = cv::countNonZero(differ);
-    if (n > 0) {
-      cv::Point at;
-      cv::minMaxLoc(differ, nullptr, nullptr, nullptr, &at);
-      ADD_FAILURE() << what << ": " << p.first << " differs at " << n << " pixels, first at " << at;
-    }
-  }
-  EXPECT_EQ(fpga.min_disparity, cpu.min_disparity);
-  EXPECT_EQ(fpga.disparity_range, cpu.disparity_range);
-  EXPECT_EQ(fpga.subpixel, cpu.subpixel);
-}
+// The FPGA backend's evidence against the CPU backend's, plane by plane.
+using testing_support::expectSameEvidence;
 
 }  // namespace
 }  // namespace embedded_stereo

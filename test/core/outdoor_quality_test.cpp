@@ -10,7 +10,6 @@
 //    printed, not asserted: see the table).
 // Besides the targets, the levels the presets reach are guarded with a small margin.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -21,7 +20,6 @@
 #include "embedded_stereo/core/evaluation/disparity_metrics.h"
 #include "embedded_stereo/core/evaluation/evaluation_scene.h"
 #include "embedded_stereo/core/evaluation/stereo_sgbm_anchor.h"
-#include "embedded_stereo/core/grey_image.h"
 #include "../support/preset_options.h"
 #include "../support/test_data.h"
 
@@ -78,17 +76,16 @@ void evaluateScene(const std::string& name, const PresetOptions& dense, const Pr
   r->name = name;
   r->family = name.substr(0, 5);
   cv::Mat left, right;
-  const PixelEncoding encoding = scene.left.channels() == 3 ? PixelEncoding::kBgr8 : PixelEncoding::kMono8;
-  ASSERT_TRUE(toGrey(scene.left, encoding, &left, &left).ok());
-  ASSERT_TRUE(toGrey(scene.right, encoding, &right, &right).ok());
+  ASSERT_TRUE(sceneGrey(scene.left, &left).ok());
+  ASSERT_TRUE(sceneGrey(scene.right, &right).ok());
   cv::Mat d;
   ASSERT_TRUE(testing_support::runPreset(dense, left, right, &d).ok());
   ASSERT_NO_FATAL_FAILURE(evaluate(d, scene, &r->dense));
   ASSERT_TRUE(testing_support::runPreset(sparse, left, right, &d).ok());
   ASSERT_NO_FATAL_FAILURE(evaluate(d, scene, &r->sparse));
-  // SGBM at the evaluation tool's range for the scene: ceil(1.4 x max gt) + 1, rounded up to 16.
+  // SGBM at the evaluation tool's range for the scene, rounded up to 16.
   StereoSgbmOptions o;
-  o.disparity_range = (static_cast<int>(std::ceil(1.4 * scene.max_disparity - 1e-9)) + 1 + 15) / 16 * 16;
+  o.disparity_range = (sceneDisparityRange(scene) + 15) / 16 * 16;
   StereoSgbmAnchor sgbm;
   ASSERT_TRUE(sgbm.setOptions(o).ok());
   ASSERT_TRUE(sgbm.compute(left, right, &d).ok());

@@ -7,10 +7,13 @@
 // sequence, as given to make_synthetic_bag_node), window_size, min_disparity,
 // disparity_range (as given to the pipeline), player_service (rosbag's pause_playback; empty
 // if the player is not paused), bag (deleted at the end), required_nodes (names that must
-// still be alive at the end), and the thresholds min_density, min_within_one_pixel,
-// min_received_fraction, min_rate_hz.
+// still be alive at the end), the thresholds min_density, min_within_one_pixel,
+// min_received_fraction, min_rate_hz, and expected_disparity_strings (name=value pairs the
+// disparity nodelet's dynamic_reconfigure server must hold, e.g. aggregation=sgm4).
+#include <dynamic_reconfigure/Config.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <ros/topic.h>
 
 #include <cstdio>
 #include <memory>
@@ -29,6 +32,7 @@ const char* const kLeftFrame = "synthetic_left_optical";
 struct TestSetup {
   std::string scenario, ns, player_service, bag;
   std::vector<std::string> required_nodes;
+  std::vector<std::string> expected_disparity_strings;
   int window_size = 9, min_disparity = 0, disparity_range = 64;
   double min_density = 0.85, min_within_one = 0.9, min_received = 0.9, min_rate_hz = 4.0;
   SyntheticRig rig;
@@ -52,6 +56,7 @@ class PipelineSyntheticTest : public ::testing::Test {
     pnh.param<std::string>("player_service", s.player_service, "");
     pnh.param<std::string>("bag", s.bag, "");
     pnh.param("required_nodes", s.required_nodes, std::vector<std::string>());
+    pnh.param("expected_disparity_strings", s.expected_disparity_strings, std::vector<std::string>());
     int lead = 8, rounds = 2, tail = 12;
     double rate = 10.0;
     pnh.param("lead_good", lead, lead);
@@ -209,6 +214,25 @@ TEST_F(PipelineSyntheticTest, OutputKeepsUpWithTheInputRate) {
   check("disparity", goodReceived(recorder_->disparity), recorder_->disparity.arrival_wall_s);
   check("points2", goodReceived(recorder_->points), recorder_->points.arrival_wall_s);
   check("depth", goodReceived(recorder_->depth), recorder_->depth.arrival_wall_s);
+}
+
+// The launch file's matcher arguments reached the disparity nodelet: its dynamic_reconfigure
+// server (which configures the backend from the same values) holds them.
+TEST_F(PipelineSyntheticTest, TheDisparityNodeletHoldsTheLaunchArguments) {
+  const TestSetup& s = *setup_;
+  if (s.expected_disparity_strings.empty()) return;
+  const auto config = ros::topic::waitForMessage<dynamic_reconfigure::Config>(
+      s.ns + "/disparity/parameter_updates", ros::Duration(10.0));
+  ASSERT_TRUE(config) << s.ns << "/disparity/parameter_updates: nothing within 10 s";
+  for (const std::string& expected : s.expected_disparity_strings) {
+    const std::string name = expected.substr(0, expected.find('='));
+    const std::string value = expected.substr(expected.find('=') + 1);
+    std::string held = "(absent)";
+    for (const auto& p : config->strs) {
+      if (p.name == name) held = p.value;
+    }
+    EXPECT_EQ(held, value) << name;
+  }
 }
 
 TEST_F(PipelineSyntheticTest, BadFramesAreSkippedAndThePipelineSurvivesThem) {

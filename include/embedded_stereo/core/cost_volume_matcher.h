@@ -5,6 +5,8 @@
 // as SadMatcher, from the aggregated costs, so every confidence check, fill and tool works on it.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <memory>
 
 #include <opencv2/core.hpp>
@@ -57,6 +59,7 @@ class CostVolumeMatcher {
 
  private:
   MatcherOptions options_;
+  std::array<uint16_t, 256> p2_of_gradient_{};  // P2' for each grey-level step (setOptions())
   std::unique_ptr<Workspace> workspace_;
 };
 

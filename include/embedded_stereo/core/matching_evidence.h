@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "embedded_stereo/core/disparity.h"
+#include "embedded_stereo/core/matcher_options.h"
 
 namespace embedded_stereo {
 
@@ -51,6 +52,9 @@ struct MatchingEvidence {
 
   // Allocates every mandatory plane for a rows x cols image (no-op if already that size).
   void create(int rows, int cols);
+  // Records what produced it: the options' disparity range, window and subpixel mode, and the
+  // backend's name.
+  void setProducer(const MatcherOptions& options, const std::string& backend_name);
   // Marks rows [y0, y1) of every plane present as "no candidate" (invalid disparities,
   // kMaxCost); the optional planes only when allocated.
   void invalidateRows(int y0, int y1);

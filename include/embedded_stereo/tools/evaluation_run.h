@@ -44,13 +44,6 @@ std::vector<EvaluationConfiguration> builtInConfigurations();
 // stereo_options table), named after the file (without directory and extension).
 Status loadConfigurationFile(const std::string& path, EvaluationConfiguration* configuration);
 
-// Disparities searched for a scene: 0 .. ceil(1.4 * max_disparity) (Tsukuba: 0..20, the
-// thesis's search width of 20). Returns the range (count).
-int sceneDisparityRange(const EvaluationScene& scene);
-
-// Grey image (CV_8UC1) of a scene image as the package converts it (grey_image.h).
-Status sceneGrey(const cv::Mat& image, cv::Mat* grey);
-
 // Everything one run produced.
 struct EvaluationRun {
   cv::Mat disparity;      // final output, CV_32FC1 pixels, NaN = invalid

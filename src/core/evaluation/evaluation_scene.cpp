@@ -1,9 +1,12 @@
 #include "embedded_stereo/core/evaluation/evaluation_scene.h"
 
+#include <cmath>
 #include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
+
+#include "embedded_stereo/core/grey_image.h"
 
 namespace embedded_stereo {
 namespace {
@@ -105,6 +108,21 @@ Status loadScenePair(const std::string& left, const std::string& right,
   if (!st.ok()) return st;
   *scene = std::move(s);
   return Status::Ok();
+}
+
+int sceneDisparityRange(const EvaluationScene& scene) {
+  return static_cast<int>(std::ceil(1.4 * scene.max_disparity - 1e-9)) + 1;
+}
+
+Status sceneGrey(const cv::Mat& image, cv::Mat* grey) {
+  cv::Mat eight_bit = image;
+  if (image.depth() == CV_16U) image.convertTo(eight_bit, CV_8U, 1.0 / 256.0);
+  switch (eight_bit.channels()) {
+    case 1: return toGrey(eight_bit, PixelEncoding::kMono8, grey, grey);
+    case 3: return toGrey(eight_bit, PixelEncoding::kBgr8, grey, grey);
+    case 4: return toGrey(eight_bit, PixelEncoding::kBgra8, grey, grey);
+    default: return Status::Error("scene image has an unsupported channel count");
+  }
 }
 
 }  // namespace embedded_stereo

@@ -100,7 +100,7 @@ struct PassMemory {
 };
 
 struct CostVolumeMatcher::Workspace {
-  // Geometry the buffers were made for.
+  // Geometry the buffers were made for (and the options that shape them).
   int width = 0, height = 0, type = -1, passes = 0, stripes = 0;
   MatcherOptions options;
   const simd::CostVolumeKernels* kernels = nullptr;
@@ -110,7 +110,6 @@ struct CostVolumeMatcher::Workspace {
   cv::Mat right_padded;
   cv::Mat census_codes;
   std::vector<cv::Mat> left_census, right_census;
-  std::vector<uint16_t> p2_of_gradient;
   std::vector<PassMemory> memory;  // one per pass or stripe
   cv::Mat volumes[2];              // rows of stored pass sums: height x (width * padded_range)
 
@@ -130,6 +129,12 @@ Status CostVolumeMatcher::setOptions(const MatcherOptions& options) {
   Status s = validate(options);
   if (!s.ok()) return s;
   options_ = options;
+  for (int g = 0; g < 256; ++g) {
+    const int p2 = options.sgm_p2_gradient == 0
+                       ? options.sgm_p2
+                       : options.sgm_p2 * options.sgm_p2_gradient / (options.sgm_p2_gradient + g);
+    p2_of_gradient_[g] = static_cast<uint16_t>(std::max(options.sgm_p1, p2));
+  }
   return Status::Ok();
 }
 
@@ -141,8 +146,10 @@ void censusPlanesFromCodes(const cv::Mat& codes, int bits, int pad, int cols, st
   planes->resize(bytes);
   for (int b = 0; b < bytes; ++b) {
     cv::Mat& p = (*planes)[b];
-    p.create(codes.rows, cols, CV_8UC1);
-    p.setTo(0);
+    if (p.rows != codes.rows || p.cols != cols || p.type() != CV_8UC1) {
+      p.create(codes.rows, cols, CV_8UC1);
+      p.setTo(0);  // the padding; every code column is written below
+    }
     for (int y = 0; y < codes.rows; ++y) {
       const uint64_t* c = codes.ptr<uint64_t>(y);
       uint8_t* out = p.ptr<uint8_t>(y) + pad;
@@ -166,11 +173,7 @@ Status CostVolumeMatcher::compute(const cv::Mat& left_grey, const cv::Mat& right
                          std::to_string(2 * mx + 1) + "x" + std::to_string(2 * my + 1) + ")");
   }
   evidence->create(H, W);
-  evidence->min_disparity = o.min_disparity;
-  evidence->disparity_range = o.disparity_range;
-  evidence->window_size = o.window_size;
-  evidence->subpixel = o.subpixel != Subpixel::kOff;
-  evidence->backend = "cpu";
+  evidence->setProducer(o, "cpu");
   evidence->small_window_disparity.release();
   evidence->texture.release();
 
@@ -215,7 +218,6 @@ Status CostVolumeMatcher::compute(const cv::Mat& left_grey, const cv::Mat& right
       }
     }
   }
-  ws.options = o;
 
   // Inputs of the kernels, all 8-bit: prefiltered images (SAD), census planes, grey (P2).
   simd::CostVolumeFrame f;
@@ -251,24 +253,21 @@ Status CostVolumeMatcher::compute(const cv::Mat& left_grey, const cv::Mat& right
   }
   ws.grey8 = toEightBit(left_grey, &ws.grey8_buffer);
   f.grey = &ws.grey8;
-  ws.p2_of_gradient.resize(256);
-  for (int g = 0; g < 256; ++g) {
-    const int p2 = o.sgm_p2_gradient == 0 ? o.sgm_p2 : o.sgm_p2 * o.sgm_p2_gradient / (o.sgm_p2_gradient + g);
-    ws.p2_of_gradient[g] = static_cast<uint16_t>(std::max(o.sgm_p1, p2));
-  }
-  f.p2_of_gradient = ws.p2_of_gradient.data();
+  f.p2_of_gradient = p2_of_gradient_.data();
 
   evidence->invalidateRows(0, my);
   evidence->invalidateRows(H - my, H);
   const int y0 = my, y1 = H - 1 - my;
   using simd::PassOutput;
   const unsigned all = simd::kPathAlongRow | simd::kPathAcrossRows | simd::kPathDiagonalA | simd::kPathDiagonalB;
+  // First centre row of stripe i (of `stripes`); stripe i ends where i + 1 begins.
+  auto stripeBegin = [&](int i) { return y0 + static_cast<int>(static_cast<int64_t>(rows) * i / stripes); };
   if (paths == 0) {
     auto body = [&](const cv::Range& range) {
       for (int i = range.start; i < range.end; ++i) {
         simd::CostVolumePass p;
-        p.y_first = y0 + static_cast<int>(static_cast<int64_t>(rows) * i / stripes);
-        p.y_last = y0 + static_cast<int>(static_cast<int64_t>(rows) * (i + 1) / stripes) - 1;
+        p.y_first = stripeBegin(i);
+        p.y_last = stripeBegin(i + 1) - 1;
         if (p.y_last >= p.y_first) k.run_pass(f, p, ws.memory[i].buffers);
       }
     };
@@ -319,9 +318,8 @@ Status CostVolumeMatcher::compute(const cv::Mat& left_grey, const cv::Mat& right
   }, 2);
   cv::parallel_for_(cv::Range(0, stripes), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
-      const int a = y0 + static_cast<int>(static_cast<int64_t>(rows) * i / stripes);
-      const int b = y0 + static_cast<int>(static_cast<int64_t>(rows) * (i + 1) / stripes);
-      k.combine_wta(f, ws.volumes[0].ptr<uint16_t>(), ws.volumes[1].ptr<uint16_t>(), a, b, ws.memory[i].buffers);
+      k.combine_wta(f, ws.volumes[0].ptr<uint16_t>(), ws.volumes[1].ptr<uint16_t>(), stripeBegin(i),
+                    stripeBegin(i + 1), ws.memory[i].buffers);
     }
   }, stripes);
   return Status::Ok();

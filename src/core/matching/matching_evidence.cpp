@@ -11,6 +11,14 @@ void MatchingEvidence::create(int rows, int cols) {
   right_disparity.create(rows, cols, CV_16SC1);
 }
 
+void MatchingEvidence::setProducer(const MatcherOptions& options, const std::string& backend_name) {
+  min_disparity = options.min_disparity;
+  disparity_range = options.disparity_range;
+  window_size = options.window_size;
+  subpixel = options.subpixel != Subpixel::kOff;
+  backend = backend_name;
+}
+
 void MatchingEvidence::invalidateRows(int y0, int y1) {
   const cv::Range rows(y0, y1);
   if (!small_window_disparity.empty()) small_window_disparity.rowRange(rows).setTo(kInvalidDisparity16);

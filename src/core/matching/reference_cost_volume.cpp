@@ -144,11 +144,7 @@ Status computeReferenceCostVolumeEvidence(const cv::Mat& left_grey, const cv::Ma
   e->small_window_disparity.release();
   e->invalidateRows(0, H);
   e->texture.release();
-  e->min_disparity = dmin;
-  e->disparity_range = D;
-  e->window_size = o.window_size;
-  e->subpixel = o.subpixel != Subpixel::kOff;
-  e->backend = "reference";
+  e->setProducer(o, "reference");
   for (int y = my; y < H - my; ++y) {
     std::vector<int> right_best(W, INT32_MAX), right_d(W, 0);
     for (int x = mx; x < W - mx; ++x) {

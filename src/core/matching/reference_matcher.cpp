@@ -103,11 +103,7 @@ Status computeReferenceEvidence(const cv::Mat& left, const cv::Mat& right,
   referencePass(left, right, options, options.window_size, evidence,
                 request.small_window ? &evidence->small_window_disparity : nullptr);
   if (!request.small_window) evidence->small_window_disparity.release();
-  evidence->min_disparity = options.min_disparity;
-  evidence->disparity_range = options.disparity_range;
-  evidence->window_size = options.window_size;
-  evidence->subpixel = options.subpixel != Subpixel::kOff;
-  evidence->backend = "reference";
+  evidence->setProducer(options, "reference");
   if (request.texture) computeWindowVariance(left, options.window_size, &evidence->texture);
   return Status::Ok();
 }

@@ -157,7 +157,6 @@ Status checkMatchingInput(const cv::Mat& left, const cv::Mat& right, int window_
   return Status::Ok();
 }
 
-
 // The matching pass over prepared images into `out` (with the small window if asked).
 static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Mat& right,
                     const MatcherOptions& o, bool small_window, MatchingEvidence* out);
@@ -169,11 +168,7 @@ Status SadMatcher::compute(const cv::Mat& left, const cv::Mat& right, MatchingEv
     return Status::Error("the small-window plane needs window_size >= 5");
   }
   evidence->create(left.rows, left.cols);
-  evidence->min_disparity = options_.min_disparity;
-  evidence->disparity_range = options_.disparity_range;
-  evidence->window_size = options_.window_size;
-  evidence->subpixel = options_.subpixel != Subpixel::kOff;
-  evidence->backend = "cpu";
+  evidence->setProducer(options_, "cpu");
   if (request_.small_window) {
     evidence->small_window_disparity.create(left.rows, left.cols, CV_16SC1);
   } else {

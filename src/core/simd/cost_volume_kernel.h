@@ -82,7 +82,8 @@ struct CostVolumeKernels {
   int lanes;  // uint16 lanes of a cost vector (padded_range is a multiple of twice this)
   // Census codes of an 8-bit image as byte planes of `cols` columns (bit k of the code:
   // neighbour k of the window in raster order, centre skipped, darker than the centre); column
-  // x of plane b at x + pad. Codes of pixels whose window leaves the image are 0.
+  // x of plane b at x + pad. Codes of pixels whose window leaves the image, and the padding,
+  // are not written (zero after allocation; no searched disparity reads them).
   void (*census)(const cv::Mat& grey, int census_width, int census_height, int pad, int cols,
                  std::vector<cv::Mat>* planes);
   void (*run_pass)(const CostVolumeFrame& frame, const CostVolumePass& pass,

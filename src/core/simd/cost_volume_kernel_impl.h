@@ -34,7 +34,10 @@ void censusTransform(const cv::Mat& grey, int cw, int ch, int pad, int cols, std
   const int W = grey.cols, H = grey.rows, rx = cw / 2, ry = ch / 2;
   const int bits = cw * ch - 1, bytes = (bits + 7) / 8;
   planes->resize(bytes);
+  // The codes of [rx, W - rx) x [ry, H - ry) are written below, every frame; the border and
+  // the padding only at allocation (zeros): no searched disparity reads them.
   for (cv::Mat& p : *planes) {
+    if (p.rows == H && p.cols == cols && p.type() == CV_8UC1) continue;
     p.create(H, cols, CV_8UC1);
     p.setTo(0);
   }
@@ -81,7 +84,7 @@ struct CostVolumeRunner {
   const CostVolumeFrame& f;
   const CostVolumeBuffers& b;
   LaneSearch<CostVector> search;
-  int W, H, r, mx, my, D, Dp, dmax, cx0, cy0;
+  int W, H, r, mx, my, D, Dp, dmax, cx0;
   int fixed_p2;  // P2 when it does not depend on the gradient, else -1
 
   CostVolumeRunner(const CostVolumeFrame& frame, const CostVolumeBuffers& buffers)
@@ -96,7 +99,6 @@ struct CostVolumeRunner {
         Dp(frame.padded_range),
         dmax(frame.min_disparity + frame.range - 1),
         cx0(frame.margin_x - frame.radius),
-        cy0(frame.margin_y - frame.radius),
         fixed_p2(frame.p2_of_gradient[0] == frame.p2_of_gradient[255] ? frame.p2_of_gradient[0] : -1) {}
 
   uint16_t* pixelRow(int y) const {
@@ -285,30 +287,18 @@ struct CostVolumeRunner {
       for (int j = 0; j < Dp; j += kCostLanes) {
         const CostVector cj = cv::vx_load(c + j);
         CostVector sum = kAdd ? cv::vx_load(add + static_cast<size_t>(x) * Dp + j) : allCost(0);
-        if (kPaths & kPathAlongRow) {
-          const CostVector l = step(cj, along_prev + j, p1, vh, vh2);
-          cv::v_store(along_next + j, l);
-          acc_h = cv::v_min(acc_h, l);
+        // One path's step: its costs at p, their minimum so far, their share of the sum.
+        auto path = [&](const uint16_t* prev, uint16_t* out, const CostVector& m, const CostVector& m2,
+                        CostVector* acc) {
+          const CostVector l = step(cj, prev + j, p1, m, m2);
+          cv::v_store(out + j, l);
+          *acc = cv::v_min(*acc, l);
           sum = sum + l;
-        }
-        if (kPaths & kPathAcrossRows) {
-          const CostVector l = step(cj, pv + j, p1, vv, vv2);
-          cv::v_store(ov + j, l);
-          acc_v = cv::v_min(acc_v, l);
-          sum = sum + l;
-        }
-        if (kPaths & kPathDiagonalA) {
-          const CostVector l = step(cj, pa + j, p1, va, va2);
-          cv::v_store(oa + j, l);
-          acc_a = cv::v_min(acc_a, l);
-          sum = sum + l;
-        }
-        if (kPaths & kPathDiagonalB) {
-          const CostVector l = step(cj, pb + j, p1, vb, vb2);
-          cv::v_store(ob + j, l);
-          acc_b = cv::v_min(acc_b, l);
-          sum = sum + l;
-        }
+        };
+        if (kPaths & kPathAlongRow) path(along_prev, along_next, vh, vh2, &acc_h);
+        if (kPaths & kPathAcrossRows) path(pv, ov, vv, vv2, &acc_v);
+        if (kPaths & kPathDiagonalA) path(pa, oa, va, va2, &acc_a);
+        if (kPaths & kPathDiagonalB) path(pb, ob, vb, vb2, &acc_b);
         cv::v_store(s + j, sum);
       }
       if (kPaths & kPathAlongRow) {
@@ -358,11 +348,7 @@ struct CostVolumeRunner {
       CostVector w = cv::vx_load(s + j);
       if (kMasked) w = cv::v_select((lane < vlo) | (lane > vhi), full, w);
       top.add(w, start);
-      // Right view: strictly lower cost wins (ties keep the earlier, smaller disparity).
-      const CostVector rv = cv::vx_load(rcx + j);
-      const CostVector lower = cv::v_min(w, rv);
-      cv::v_store(rcx + j, lower);
-      cv::v_store(rix + j, cv::v_select(lower == rv, cv::vx_load(rix + j), lane));
+      voteRightView(w, lane, rcx + j, rix + j);
       start = cv::v_add_wrap(start, step);
     }
     uint16_t c1, c2;
@@ -415,18 +401,7 @@ struct CostVolumeRunner {
       default: decideSpan<false, 0>(x0, x1, sums, out); break;
     }
     decideSpan<true, 0>(x1, x_end, sums, out);
-    int xr = 0;
-    const CostVector vd = allCost(dmax), invalid_d = allCost(static_cast<uint16_t>(kInvalidDisparity16));
-    int16_t* right = out.right;
-    for (; xr + kCostLanes <= W; xr += kCostLanes) {
-      const CostVector c = cv::vx_load(rc + xr + f.right_offset);
-      const CostVector dv = cv::v_sub_wrap(vd, cv::vx_load(ri + xr + f.right_offset));
-      cv::v_store(reinterpret_cast<uint16_t*>(right + xr), cv::v_select(c == full, invalid_d, dv));
-    }
-    for (; xr < W; ++xr) {
-      const uint16_t c = rc[xr + f.right_offset];
-      right[xr] = c == 0xFFFF ? kInvalidDisparity16 : static_cast<int16_t>(dmax - static_cast<int>(ri[xr + f.right_offset]));
-    }
+    writeRightView<CostVector>(rc + f.right_offset, ri + f.right_offset, W, dmax, out.right);
   }
 
   void run(const CostVolumePass& pass) {

@@ -185,8 +185,43 @@ struct LaneSearch {
     *j2 = argmin(cost2, index2, second_cost);
     return jb;
   }
-
 };
+
+// Right-view votes of one cost vector at cells `right_cost` / `right_index` (one per lane): a
+// strictly lower cost takes the cell, so ties keep the earlier vote, the smaller disparity
+// (callers visit the left columns in ascending order).
+template <typename V>
+EMBEDDED_STEREO_INLINE void voteRightView(const V& cost, const V& lane, typename LaneOps<V>::Lane* right_cost,
+                                          typename LaneOps<V>::Lane* right_index) {
+  const V held = cv::vx_load(right_cost);
+  const V lower = cv::v_min(cost, held);
+  cv::v_store(right_cost, lower);
+  cv::v_store(right_index, cv::v_select(lower == held, cv::vx_load(right_index), lane));
+}
+
+// Right-view disparities of one row from its votes (cell x_r of each array at [x_r]):
+// d = max_disparity - lane, invalid where no candidate voted.
+template <typename V>
+void writeRightView(const typename LaneOps<V>::Lane* right_cost, const typename LaneOps<V>::Lane* right_index,
+                    int width, int dmax, int16_t* out) {
+  using Ops = LaneOps<V>;
+  using Lane = typename Ops::Lane;
+  int xr = 0;
+  if constexpr (sizeof(Lane) == sizeof(int16_t)) {
+    // int16 wraps like uint16.
+    const V vd = Ops::all(dmax), vmax = Ops::all(Ops::kMax);
+    const V invalid = Ops::all(static_cast<uint16_t>(kInvalidDisparity16));
+    for (; xr + V::nlanes <= width; xr += V::nlanes) {
+      const V c = cv::vx_load(right_cost + xr);
+      const V d = Ops::sub(vd, cv::vx_load(right_index + xr));
+      cv::v_store(reinterpret_cast<Lane*>(out + xr), cv::v_select(c == vmax, invalid, d));
+    }
+  }
+  for (; xr < width; ++xr) {
+    out[xr] = right_cost[xr] == Ops::kMax ? kInvalidDisparity16
+                                          : static_cast<int16_t>(dmax - static_cast<int>(right_index[xr]));
+  }
+}
 
 template <typename V>
 struct StripeMatcher {
@@ -205,7 +240,6 @@ struct StripeMatcher {
   Lane* right_index;
   int W, r, D, Dp, dmax, right_length;
   LaneSearch<V> search;
-  V iota;
 
   StripeMatcher(const KernelArgs& args, const StripeBuffers& b)
       : a(args),
@@ -220,8 +254,7 @@ struct StripeMatcher {
         D(args.range),
         Dp(args.padded_range),
         dmax(args.min_disparity + args.range - 1),
-        right_length(b.right_length),
-        iota(search.iota) {}
+        right_length(b.right_length) {}
 
   // Right-image row such that row[x + j] is R(x - d) for lane j.
   const Pixel* rightRow(int y) const {
@@ -302,7 +335,7 @@ struct StripeMatcher {
     Lane* const window_sums = this->window_sums;
     Lane* const small_window_sums = this->small_window_sums;
     const int r = this->r, Dp = this->Dp, dmax = this->dmax, W = this->W, D = this->D;
-    const V iota = this->iota;
+    const V iota = search.iota;
     const int jlo = std::max(0, dmax - (x - r));
     const int jhi = std::min(D - 1, dmax - (x - (W - 1 - r)));
     const V vmax = Ops::all(Ops::kMax);
@@ -362,11 +395,7 @@ struct StripeMatcher {
           small_start = cv::v_select(lower == ws, start, small_start);  // ties: higher lane
           small_cost = lower;
         }
-        // Right view: strictly lower cost wins (ties keep the earlier, smaller disparity).
-        const V rv = cv::vx_load(rc + jj);
-        const V lower = cv::v_min(w, rv);
-        cv::v_store(rc + jj, lower);
-        cv::v_store(ri + jj, cv::v_select(lower == rv, cv::vx_load(ri + jj), lane));
+        voteRightView(w, lane, rc + jj, ri + jj);
         start = Ops::add(start, step);
       }
     }
@@ -474,22 +503,7 @@ struct StripeMatcher {
       matchColumns<false, false>(rows, small_rows, out);
     }
 
-    int xr = 0;
-    int16_t* out_right = out.right;
-    if (sizeof(Lane) == sizeof(int16_t)) {
-      // d = max_disparity - lane, invalid where no candidate voted; int16 wraps like uint16.
-      const V vd = Ops::all(dmax), invalid = Ops::all(static_cast<uint16_t>(kInvalidDisparity16));
-      for (; xr + L <= W; xr += L) {
-        const V c = cv::vx_load(right_cost + xr + a.right_offset);
-        const V d = Ops::sub(vd, cv::vx_load(right_index + xr + a.right_offset));
-        cv::v_store(reinterpret_cast<Lane*>(out_right + xr), cv::v_select(c == vmax, invalid, d));
-      }
-    }
-    for (; xr < W; ++xr) {
-      const Lane c = right_cost[xr + a.right_offset];
-      out_right[xr] = c == Ops::kMax ? kInvalidDisparity16
-                                     : static_cast<int16_t>(dmax - static_cast<int>(right_index[xr + a.right_offset]));
-    }
+    writeRightView<V>(right_cost + a.right_offset, right_index + a.right_offset, W, dmax, out.right);
   }
 
   static void writeInvalid(const RowOutput& out, int x) {

@@ -1,12 +1,10 @@
 #include "embedded_stereo/tools/evaluation_run.h"
 
 #include <chrono>
-#include <cmath>
 
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/core/evaluation/stereo_bm_anchor.h"
 #include "embedded_stereo/core/evaluation/stereo_sgbm_anchor.h"
-#include "embedded_stereo/core/grey_image.h"
 
 namespace embedded_stereo {
 namespace tools {
@@ -83,21 +81,6 @@ Status loadConfigurationFile(const std::string& path, EvaluationConfiguration* c
                             probe_a.matcher.min_disparity != probe_b.matcher.min_disparity;
   *configuration = c;
   return Status::Ok();
-}
-
-int sceneDisparityRange(const EvaluationScene& scene) {
-  return static_cast<int>(std::ceil(1.4 * scene.max_disparity - 1e-9)) + 1;
-}
-
-Status sceneGrey(const cv::Mat& image, cv::Mat* grey) {
-  cv::Mat eight_bit = image;
-  if (image.depth() == CV_16U) image.convertTo(eight_bit, CV_8U, 1.0 / 256.0);
-  switch (eight_bit.channels()) {
-    case 1: return toGrey(eight_bit, PixelEncoding::kMono8, grey, grey);
-    case 3: return toGrey(eight_bit, PixelEncoding::kBgr8, grey, grey);
-    case 4: return toGrey(eight_bit, PixelEncoding::kBgra8, grey, grey);
-    default: return Status::Error("scene image has an unsupported channel count");
-  }
 }
 
 Status applyConfidence(const ConfidenceOptions& options, const MatchingEvidence& evidence,

@@ -9,7 +9,7 @@
 #include "embedded_stereo/core/cost_volume_matcher.h"
 #include "embedded_stereo/core/sad_matcher.h"
 #include "../../support/test_data.h"
-#include "evidence_checks.h"
+#include "../../support/evidence_checks.h"
 
 namespace embedded_stereo {
 namespace {
@@ -43,13 +43,7 @@ void makePair(int rows, int cols, int type, int shift, unsigned seed, cv::Mat* l
   }
 }
 
-using testing_support::expectPlaneEqual;
-
-void expectSameEvidence(const MatchingEvidence& got, const MatchingEvidence& ref, const std::string& what) {
-  testing_support::expectSameEvidence(got, ref, what);
-  EXPECT_EQ(got.min_disparity, ref.min_disparity) << what;
-  EXPECT_EQ(got.disparity_range, ref.disparity_range) << what;
-}
+using testing_support::expectSameEvidence;
 
 std::string describe(const MatcherOptions& o, const cv::Mat& image, bool view) {
   return std::to_string(image.cols) + "x" + std::to_string(image.rows) +

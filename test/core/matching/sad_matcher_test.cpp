@@ -5,7 +5,7 @@
 
 #include "embedded_stereo/core/sad_matcher.h"
 #include "../../support/test_data.h"
-#include "evidence_checks.h"
+#include "../../support/evidence_checks.h"
 
 namespace embedded_stereo {
 namespace {

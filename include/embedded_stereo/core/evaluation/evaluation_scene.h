@@ -32,4 +32,13 @@ Status loadSceneFolder(const std::string& directory, EvaluationScene* scene);
 Status loadScenePair(const std::string& left, const std::string& right,
                      const std::string& ground_truth, double gt_scale, EvaluationScene* scene);
 
+// Disparities searched for a scene: 0 .. ceil(1.4 * max_disparity) (Tsukuba: 0..20, the
+// thesis's search width of 20). Returns the range (count). The evaluate tool's rule, and the
+// quality tests' for their anchors (rounded up to 16 for StereoSGBM).
+int sceneDisparityRange(const EvaluationScene& scene);
+
+// Grey image (CV_8UC1) of a scene image as the package converts it (grey_image.h): 16-bit
+// shifted to 8, BGR or BGRA to grey.
+Status sceneGrey(const cv::Mat& image, cv::Mat* grey);
+
 }  // namespace embedded_stereo

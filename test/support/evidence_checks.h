@@ -1,5 +1,6 @@
-// Plane-by-plane equality of matching evidence, shared by the matchers' bit-exactness tests
-// (SadMatcher and CostVolumeMatcher against their brute-force references).
+// Plane-by-plane equality of matching evidence, shared by the bit-exactness tests (SadMatcher
+// and CostVolumeMatcher against their references, the CPU backend across frames, the FPGA
+// backend against the CPU backend).
 #pragma once
 
 #include <string>
@@ -29,7 +30,7 @@ inline void expectPlaneEqual(const cv::Mat& a, const cv::Mat& b, const char* nam
   }
 }
 
-// Every mandatory plane equal.
+// Every mandatory plane equal, and the same disparity range and subpixel mode.
 inline void expectSameEvidence(const MatchingEvidence& got, const MatchingEvidence& ref, const std::string& what) {
   expectPlaneEqual(got.best_disparity, ref.best_disparity, "best_disparity", what);
   expectPlaneEqual(got.best_cost, ref.best_cost, "best_cost", what);
@@ -37,6 +38,9 @@ inline void expectSameEvidence(const MatchingEvidence& got, const MatchingEviden
   expectPlaneEqual(got.second_cost, ref.second_cost, "second_cost", what);
   expectPlaneEqual(got.right_disparity, ref.right_disparity, "right_disparity", what);
   expectPlaneEqual(got.disparity, ref.disparity, "disparity", what);
+  EXPECT_EQ(got.min_disparity, ref.min_disparity) << what;
+  EXPECT_EQ(got.disparity_range, ref.disparity_range) << what;
+  EXPECT_EQ(got.subpixel, ref.subpixel) << what;
 }
 
 }  // namespace testing_support
