@@ -2,7 +2,9 @@
 # The sanitizer net (issue 7): builds embedded_stereo with AddressSanitizer and
 # UndefinedBehaviorSanitizer in a workspace of its own and runs, in that build,
 #   1. every gtest of the ROS-free layers (test/core, test/backends: the FPGA device model, its
-#      driver and fpga_emulator processes included);
+#      driver and fpga_emulator processes included) but the *_quality_test ones, which measure
+#      the presets on full-size real scenes (minutes under ASan) through the same code that the
+#      unit tests run here against their brute-force references;
 #   2. the fuzz run of the tools' readers (tool_readers_fuzz_test) with
 #      EMBEDDED_STEREO_FUZZ_ITERATIONS inputs per reader (default 2000), seeded;
 #   3. the hardening rostest (test/rostest/hardening.test), the nodelet manager started with
@@ -32,9 +34,10 @@ SANITIZE="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit
 # -O1 -g1 (line tables for the reports' stacks): the AVX2 kernel alone compiles in 32 s here,
 # against 126 s at -O2 -g. GCC's -Wmaybe-uninitialized misfires inside std::regex under ASan.
 OPTIMIZE="-O1 -g1 -Wno-maybe-uninitialized"
-# Core and backend gtests, by the names the build gives them.
-mapfile -t CORE_TESTS < <(find "$REPO/test/core" "$REPO/test/backends" -name '*_test.cpp' -printf '%f\n' |
-                           sed 's/\.cpp$//' | sort)
+# Core and backend gtests, by the names the build gives them (the quality tests left out, see
+# above: they took 200 of this net's 1800 s here, and scripts/test.sh caps the net's time).
+mapfile -t CORE_TESTS < <(find "$REPO/test/core" "$REPO/test/backends" -name '*_test.cpp' \
+                           ! -name '*_quality_test.cpp' -printf '%f\n' | sed 's/\.cpp$//' | sort)
 TARGETS=("${CORE_TESTS[@]}" tool_readers_fuzz_test hardening_test_node embedded_stereo_nodelets
          embedded_stereo_backend_plugins fpga_emulator)
 
@@ -57,13 +60,31 @@ export UBSAN_OPTIONS="log_path=$REPORTS/ubsan:print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS="suppressions=$REPO/test/sanitizer/lsan.supp:print_suppressions=0"
 LIBASAN="$(gcc -print-file-name=libasan.so)"
 
-# One JUnit case per step: failed if the step exited non-zero or left a report.
+# One JUnit case per step: failed if the step exited non-zero or left a report. The file is
+# rewritten before each step with that step and the ones after it as failures ("did not
+# finish"), so a net stopped by test.sh's timeout still counts the steps it finished and names
+# the one it was in.
 STEPS_XML="$RESULTS/sanitize.xml"
+STEP_COUNT=$(( ${#CORE_TESTS[@]} + 2 ))
 cases=""
 failures=0
+done_steps=0
+write_steps_xml() {  # write_steps_xml [NAME of the step about to run]
+  local pending="" unfinished=$(( STEP_COUNT - done_steps )) later
+  later=$unfinished
+  if [[ $# -gt 0 && $unfinished -gt 0 ]]; then
+    pending="<testcase classname=\"sanitize\" name=\"$1\"><failure message=\"did not finish (timeout?)\"/></testcase>"
+    later=$(( unfinished - 1 ))
+  fi
+  if [[ $later -gt 0 ]]; then
+    pending+="<testcase classname=\"sanitize\" name=\"not_run\"><failure message=\"$later later step(s) did not run\"/></testcase>"
+  fi
+  echo "<?xml version=\"1.0\"?><testsuite name=\"sanitize\" tests=\"$STEP_COUNT\" failures=\"$(( failures + unfinished ))\">$cases$pending</testsuite>" > "$STEPS_XML"
+}
 step() {  # step NAME COMMAND...
   local name="$1"; shift
   local before after status=0 started elapsed message=""
+  write_steps_xml "$name"
   before=$(ls "$REPORTS" | wc -l)
   started=$(date +%s)
   echo "== sanitize: $name"
@@ -87,6 +108,8 @@ step() {  # step NAME COMMAND...
     echo "ok   sanitize $name ($elapsed s)"
     cases+="<testcase classname=\"sanitize\" name=\"$name\" time=\"$elapsed\"/>"
   fi
+  done_steps=$(( done_steps + 1 ))
+  write_steps_xml
 }
 
 for t in "${CORE_TESTS[@]}"; do
@@ -100,7 +123,7 @@ MANAGER_PREFIX="env LD_PRELOAD=$LIBASAN ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks
 step hardening_rostest rostest --results-base-dir="$LOGS/rostest" embedded_stereo hardening.test \
   manager_prefix:="$MANAGER_PREFIX"
 
-echo "<?xml version=\"1.0\"?><testsuite name=\"sanitize\" tests=\"$(( ${#CORE_TESTS[@]} + 2 ))\" failures=\"$failures\">$cases</testsuite>" > "$STEPS_XML"
+write_steps_xml
 if [[ $failures -gt 0 ]]; then
   echo "sanitize: $failures step(s) failed"
   exit 1

@@ -220,7 +220,8 @@ TEST_F(PipelineSyntheticTest, OutputKeepsUpWithTheInputRate) {
 // server (which configures the backend from the same values) holds them.
 TEST_F(PipelineSyntheticTest, TheDisparityNodeletHoldsTheLaunchArguments) {
   const TestSetup& s = *setup_;
-  if (s.expected_disparity_strings.empty()) return;
+  ASSERT_FALSE(s.expected_disparity_strings.empty())
+      << "~expected_disparity_strings is not set (synthetic_playback.xml sets it)";
   const auto config = ros::topic::waitForMessage<dynamic_reconfigure::Config>(
       s.ns + "/disparity/parameter_updates", ros::Duration(10.0));
   ASSERT_TRUE(config) << s.ns << "/disparity/parameter_updates: nothing within 10 s";
