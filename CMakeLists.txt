@@ -190,3 +190,13 @@ if(CATKIN_ENABLE_TESTING)
   install(DIRECTORY ${REAL_SOURCE}/test/rostest/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test/rostest
     FILES_MATCHING PATTERN "*.test" PATTERN "*.xml")
 endif()
+
+# ---- one target for a set of targets (scripts/sanitize.sh) ----------------------------------
+# `make a b c` builds its goals one after the other, each on its own; as the dependencies of
+# one goal they build in parallel (-j). scripts/sanitize.sh names its targets here.
+set(EMBEDDED_STEREO_TARGET_SET "" CACHE STRING
+    "targets that the embedded_stereo_target_set target builds (a ;-list)")
+if(EMBEDDED_STEREO_TARGET_SET)
+  add_custom_target(embedded_stereo_target_set)
+  add_dependencies(embedded_stereo_target_set ${EMBEDDED_STEREO_TARGET_SET})
+endif()

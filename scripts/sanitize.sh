@@ -42,9 +42,14 @@ TARGETS=("${CORE_TESTS[@]}" tool_readers_fuzz_test hardening_test_node embedded_
          embedded_stereo_backend_plugins fpga_emulator)
 
 echo "== sanitize: build (workspace $WS)"
+# One goal (embedded_stereo_target_set, see CMakeLists.txt) rather than the targets as goals:
+# make builds goals one after the other, and the test targets alone took 14 minutes on one
+# core here.
+TARGET_SET="$(IFS=';'; echo "${TARGETS[*]}")"
 if ! EMBEDDED_STEREO_WS="$WS" bash "$REPO/scripts/build.sh" -DCMAKE_BUILD_TYPE=Sanitize \
      "-DCMAKE_CXX_FLAGS=$SANITIZE $OPTIMIZE" "-DCMAKE_EXE_LINKER_FLAGS=$SANITIZE" \
-     "-DCMAKE_SHARED_LINKER_FLAGS=$SANITIZE" "${TARGETS[@]}"; then
+     "-DCMAKE_SHARED_LINKER_FLAGS=$SANITIZE" "-DEMBEDDED_STEREO_TARGET_SET=$TARGET_SET" \
+     embedded_stereo_target_set; then
   echo "sanitize: the build failed"
   exit 1
 fi

@@ -54,6 +54,11 @@ Status StereoBackend::configure(const MatcherOptions& options, const EvidenceReq
   if (request.small_window && options.window_size < 5) {
     return Status::Error("the multi-window check needs window_size >= 5");
   }
+  if (request.texture && options.window_size < 3) {
+    return Status::Error("the texture check needs window_size >= 3: texture is the grey-level "
+                         "variance over the matching window, 0 over one pixel, so it would "
+                         "reject every pixel");
+  }
   s = onConfigure(options, request);
   if (!s.ok()) return s;
   options_ = options;

@@ -97,6 +97,12 @@ TEST(CpuBackend, CensusAndSemiGlobalOptionsRunTheCostVolumeMatcher) {
   o.window_size = 1;
   o.cost = MatchingCost::kCensus;
   EXPECT_TRUE(backend.configure(o).ok()) << "window 1 with a census cost";
+  request = EvidenceRequest();
+  request.texture = true;
+  const Status t = backend.configure(o, request);
+  EXPECT_NE(t.message().find("texture check needs window_size >= 3"), std::string::npos)
+      << t.message();
+  EXPECT_FALSE(backend.request().texture) << "the previous configuration stays";
 }
 
 }  // namespace
