@@ -85,7 +85,7 @@ void evaluateScene(const std::string& name, const PresetOptions& dense, const Pr
   ASSERT_NO_FATAL_FAILURE(evaluate(d, scene, &r->sparse));
   // SGBM at the evaluation tool's range for the scene, rounded up to 16.
   StereoSgbmOptions o;
-  o.disparity_range = (sceneDisparityRange(scene) + 15) / 16 * 16;
+  o.disparity_range = anchorDisparityRange(sceneDisparityRange(scene));
   StereoSgbmAnchor sgbm;
   ASSERT_TRUE(sgbm.setOptions(o).ok());
   ASSERT_TRUE(sgbm.compute(left, right, &d).ok());

@@ -8,8 +8,8 @@
 // disparity_range (as given to the pipeline), player_service (rosbag's pause_playback; empty
 // if the player is not paused), bag (deleted at the end), required_nodes (names that must
 // still be alive at the end), the thresholds min_density, min_within_one_pixel,
-// min_received_fraction, min_rate_hz, and expected_disparity_strings (name=value pairs the
-// disparity nodelet's dynamic_reconfigure server must hold, e.g. aggregation=sgm4).
+// min_received_fraction, min_rate_hz, and expected_cost / expected_aggregation (what the
+// disparity nodelet's dynamic_reconfigure server must hold, e.g. sad / sgm4).
 #include <dynamic_reconfigure/Config.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -17,6 +17,8 @@
 
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include "../support/synthetic_scene.h"
 #include "../support/synthetic_sequence.h"
@@ -32,7 +34,7 @@ const char* const kLeftFrame = "synthetic_left_optical";
 struct TestSetup {
   std::string scenario, ns, player_service, bag;
   std::vector<std::string> required_nodes;
-  std::vector<std::string> expected_disparity_strings;
+  std::string expected_cost, expected_aggregation;
   int window_size = 9, min_disparity = 0, disparity_range = 64;
   double min_density = 0.85, min_within_one = 0.9, min_received = 0.9, min_rate_hz = 4.0;
   SyntheticRig rig;
@@ -56,7 +58,8 @@ class PipelineSyntheticTest : public ::testing::Test {
     pnh.param<std::string>("player_service", s.player_service, "");
     pnh.param<std::string>("bag", s.bag, "");
     pnh.param("required_nodes", s.required_nodes, std::vector<std::string>());
-    pnh.param("expected_disparity_strings", s.expected_disparity_strings, std::vector<std::string>());
+    pnh.param<std::string>("expected_cost", s.expected_cost, "");
+    pnh.param<std::string>("expected_aggregation", s.expected_aggregation, "");
     int lead = 8, rounds = 2, tail = 12;
     double rate = 10.0;
     pnh.param("lead_good", lead, lead);
@@ -220,19 +223,19 @@ TEST_F(PipelineSyntheticTest, OutputKeepsUpWithTheInputRate) {
 // server (which configures the backend from the same values) holds them.
 TEST_F(PipelineSyntheticTest, TheDisparityNodeletHoldsTheLaunchArguments) {
   const TestSetup& s = *setup_;
-  ASSERT_FALSE(s.expected_disparity_strings.empty())
-      << "~expected_disparity_strings is not set (synthetic_playback.xml sets it)";
+  ASSERT_FALSE(s.expected_cost.empty() || s.expected_aggregation.empty())
+      << "~expected_cost / ~expected_aggregation not set (synthetic_playback.xml sets them)";
   const auto config = ros::topic::waitForMessage<dynamic_reconfigure::Config>(
       s.ns + "/disparity/parameter_updates", ros::Duration(10.0));
   ASSERT_TRUE(config) << s.ns << "/disparity/parameter_updates: nothing within 10 s";
-  for (const std::string& expected : s.expected_disparity_strings) {
-    const std::string name = expected.substr(0, expected.find('='));
-    const std::string value = expected.substr(expected.find('=') + 1);
+  const std::pair<const char*, const std::string*> expected[] = {
+      {"cost", &s.expected_cost}, {"aggregation", &s.expected_aggregation}};
+  for (const auto& e : expected) {
     std::string held = "(absent)";
     for (const auto& p : config->strs) {
-      if (p.name == name) held = p.value;
+      if (p.name == e.first) held = p.value;
     }
-    EXPECT_EQ(held, value) << name;
+    EXPECT_EQ(held, *e.second) << e.first;
   }
 }
 

@@ -61,12 +61,10 @@
     <param name="window_size" value="$(arg window_size)"/>
     <param name="min_disparity" value="$(arg min_disparity)"/>
     <param name="disparity_range" value="$(arg disparity_range)"/>
-    <!-- What the disparity nodelet's dynamic_reconfigure server must hold: the cost and
-         aggregation args, or config/default.yaml's SAD over the window where they are "". -->
-    <rosparam if="$(eval arg('aggregation') != '')" param="expected_disparity_strings"
-              subst_value="true">[cost=$(arg cost), aggregation=$(arg aggregation)]</rosparam>
-    <rosparam if="$(eval arg('aggregation') == '')" param="expected_disparity_strings">
-      [cost=sad, aggregation=window]</rosparam>
+    <!-- What the disparity nodelet's dynamic_reconfigure server must hold: each arg, or
+         config/default.yaml's value (SAD over the window) where it is "". -->
+    <param name="expected_cost" value="$(eval arg('cost') or 'sad')"/>
+    <param name="expected_aggregation" value="$(eval arg('aggregation') or 'window')"/>
     <!-- Thresholds: disparity density and accuracy on the evaluation mask (the scene is
          noise-free: about 0.998 and 0.9999 are measured), frames received (of the good ones
          sent) and the lowest acceptable output rate (7.5 Hz expected: 30 of 40 frames at

@@ -114,6 +114,8 @@ int sceneDisparityRange(const EvaluationScene& scene) {
   return static_cast<int>(std::ceil(1.4 * scene.max_disparity - 1e-9)) + 1;
 }
 
+int anchorDisparityRange(int scene_range) { return (scene_range + 15) / 16 * 16; }
+
 Status sceneGrey(const cv::Mat& image, cv::Mat* grey) {
   cv::Mat eight_bit = image;
   if (image.depth() == CV_16U) image.convertTo(eight_bit, CV_8U, 1.0 / 256.0);

@@ -10,8 +10,6 @@ namespace embedded_stereo {
 namespace tools {
 namespace {
 
-int roundUpTo16(int v) { return (v + 15) / 16 * 16; }
-
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -112,7 +110,7 @@ Status runConfiguration(const EvaluationConfiguration& configuration, const cv::
   if (configuration.kind == MatcherKind::kOpenCvBm) {
     StereoBmAnchor bm;
     StereoBmOptions o;
-    o.disparity_range = std::max(o.disparity_range, roundUpTo16(scene_range));
+    o.disparity_range = std::max(o.disparity_range, anchorDisparityRange(scene_range));
     Status s = bm.setOptions(o);
     if (s.ok()) s = bm.compute(left_grey, right_grey, &run->disparity);
     if (!s.ok()) return s;
@@ -123,7 +121,7 @@ Status runConfiguration(const EvaluationConfiguration& configuration, const cv::
   if (configuration.kind == MatcherKind::kOpenCvSgbm) {
     StereoSgbmAnchor sgbm;
     StereoSgbmOptions o;  // the issue fixes everything but the range: the scene's, rounded up
-    o.disparity_range = roundUpTo16(scene_range);
+    o.disparity_range = anchorDisparityRange(scene_range);
     Status s = sgbm.setOptions(o);
     if (s.ok()) s = sgbm.compute(left_grey, right_grey, &run->disparity);
     if (!s.ok()) return s;

@@ -37,6 +37,10 @@ Status loadScenePair(const std::string& left, const std::string& right,
 // quality tests' for their anchors (rounded up to 16 for StereoSGBM).
 int sceneDisparityRange(const EvaluationScene& scene);
 
+// The range OpenCV's anchors (StereoBM, StereoSGBM) search for a scene range: rounded up to
+// their multiple of 16.
+int anchorDisparityRange(int scene_range);
+
 // Grey image (CV_8UC1) of a scene image as the package converts it (grey_image.h): 16-bit
 // shifted to 8, BGR or BGRA to grey.
 Status sceneGrey(const cv::Mat& image, cv::Mat* grey);
