@@ -129,6 +129,38 @@ TEST(EvaluateTool, SyntheticPlaneIsMatchedExactly) {
   removeTree(dir);
 }
 
+// The outdoor presets (census, semi-global, window 1) are evaluated like any preset: their rows
+// are in the tables, not "skipped" for evidence planes they cannot give (texture needs a window
+// of 3, the small window the SAD block matcher). A random-texture plane at disparity 6.
+TEST(EvaluateTool, OutdoorPresetsAreEvaluated) {
+  const std::string dir = makeTempDir();
+  ASSERT_FALSE(dir.empty());
+  const cv::Mat right = testing_support::randomImage(48, 180, CV_8UC1, 9);
+  cv::Mat left(48, 180, CV_8UC1, cv::Scalar(0));
+  for (int x = 6; x < 180; ++x) right.col(x - 6).copyTo(left.col(x));
+  cv::Mat gt(48, 180, CV_8UC1, cv::Scalar(0));
+  gt(cv::Rect(20, 8, 150, 32)).setTo(6 * 8);  // known in the interior only, scale 8
+  ASSERT_TRUE(cv::imwrite(dir + "/left.png", left) && cv::imwrite(dir + "/right.png", right) &&
+              cv::imwrite(dir + "/gt.png", gt));
+  const std::string out = dir + "/out";
+  std::string err;
+  ASSERT_EQ(run({"--left", dir + "/left.png", "--right", dir + "/right.png", "--gt", dir + "/gt.png",
+                 "--gt-scale", "8", "--config", testing_support::sourceDir() + "/config/outdoor_dense.yaml",
+                 "--config", testing_support::sourceDir() + "/config/outdoor_sparse.yaml",
+                 "--no-builtins", "--no-plots", "--no-ply", "--output", out}, &err),
+            tools::kExitOk)
+      << err;
+  const std::string metrics = out + "/metrics.csv";
+  for (const char* preset : {"outdoor_dense", "outdoor_sparse"}) {
+    const std::vector<std::string> row = csvRow(metrics, std::string("left,") + preset + ",known");
+    ASSERT_FALSE(row.empty()) << preset << " has no row in " << metrics;
+    EXPECT_EQ(row[column(metrics, "pixels")], "4800") << preset;
+    EXPECT_EQ(row[column(metrics, "d1_valid")], "0") << preset;
+    EXPECT_GT(std::atof(row[column(metrics, "density")].c_str()), 0.9) << preset;
+  }
+  removeTree(dir);
+}
+
 // A recorded DisparityImage per frame in a bag, and a .pfm file, are evaluated like a
 // configuration: frame 0 is exact, frame 1 is off by 2 px everywhere.
 TEST(EvaluateTool, RecordedBagFramesAndFilesAreEvaluated) {

@@ -139,10 +139,13 @@ Status runConfiguration(const EvaluationConfiguration& configuration, const cv::
   ConfidenceFilter filter;
   s = filter.setOptions(options.confidence);
   if (!s.ok()) return s;
-  // Every optional plane, so that each confidence method can be analysed on this evidence.
+  // Every optional plane the matcher can give, so that each confidence method it allows can
+  // be analysed on this evidence: texture needs a window of 3 or more, the small window the SAD
+  // block matcher at 5 or more (census and semi-global presets run with window 1).
   EvidenceRequest request = filter.evidenceRequest();
-  request.texture = true;
-  request.small_window = request.small_window || options.matcher.window_size >= 5;
+  const int window = options.matcher.window_size;
+  request.texture = request.texture || window >= 3;
+  request.small_window = request.small_window || (usesBlockMatcher(options.matcher) && window >= 5);
   CpuBackend backend;
   s = backend.configure(options.matcher, request);
   if (!s.ok()) return Status::Error("configuration '" + configuration.name + "': " + s.message());
