@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 
@@ -16,6 +17,11 @@
 #include "embedded_stereo/core/status.h"
 
 namespace embedded_stereo {
+
+// Most memory one frame's buffers may take (the row buffers of each pass or stripe and the
+// stored volumes of 8 paths or of 4 paths on two threads: width x height x padded range x 2
+// bytes each). 4 GiB holds 8 megapixels at 128 disparities with one stored volume.
+constexpr size_t kMaxCostVolumeMemory = size_t{4} << 30;
 
 // Matching rules, shared with the brute-force reference (computeReferenceCostVolumeEvidence):
 //  - census code of a pixel: bit k for neighbour k of the census window (raster order, centre
@@ -51,7 +57,8 @@ class CostVolumeMatcher {
   // Matches two grey images of the same size and type (CV_8UC1 or CV_16UC1), not prefiltered:
   // the matcher applies the options' prefilter for the SAD cost itself. Buffers are reused
   // between calls of the same geometry: no allocation per frame. Fails (with the reason) on
-  // mismatched sizes or types, or images too small for the windows.
+  // mismatched sizes or types, images too small for the windows, or a frame whose buffers would
+  // take more than kMaxCostVolumeMemory.
   Status compute(const cv::Mat& left_grey, const cv::Mat& right_grey, MatchingEvidence* evidence);
 
   // Buffers of one frame geometry (opaque; defined in cost_volume_matcher.cpp).

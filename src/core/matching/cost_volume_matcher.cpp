@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -52,9 +54,13 @@ struct PassMemory {
   cv::Mat memory;
   simd::CostVolumeBuffers buffers;
 
-  void prepare(int width, int padded_range, int window, int lanes, bool paths, int right_length) {
+  // Lanes of a column's path costs: the padded range and guard lanes each side.
+  static int pathStride(int padded_range, int lanes) { return padded_range + 2 * lanes; }
+  // Lanes of uint16 of each buffer, in the order prepare() takes them.
+  static std::vector<size_t> bufferLanes(int width, int padded_range, int window, int lanes, bool paths,
+                                         int right_length) {
     const size_t row = static_cast<size_t>(width) * padded_range;
-    const int stride = padded_range + 2 * lanes;
+    const int stride = pathStride(padded_range, lanes);
     const size_t path_row = static_cast<size_t>(width + 2) * stride;
     std::vector<size_t> sizes{window * row, row, row, row};
     if (paths) {
@@ -65,9 +71,18 @@ struct PassMemory {
     }
     sizes.push_back(right_length);
     sizes.push_back(right_length);
+    return sizes;
+  }
+  static size_t bytes(const std::vector<size_t>& sizes) {
     size_t total = 0;
     for (size_t s : sizes) total += (s * 2 + 63) / 64 * 64;
-    memory.create(1, static_cast<int>(total), CV_8UC1);
+    return total;
+  }
+
+  // compute() has checked the size: one block of at most INT_MAX bytes.
+  void prepare(int width, int padded_range, int window, int lanes, bool paths, int right_length) {
+    const std::vector<size_t> sizes = bufferLanes(width, padded_range, window, lanes, paths, right_length);
+    memory.create(1, static_cast<int>(bytes(sizes)), CV_8UC1);
     uint8_t* p = memory.data;
     size_t next = 0;
     auto take = [&]() {
@@ -91,7 +106,7 @@ struct PassMemory {
       b.along_row[0] = take();
       b.along_row[1] = take();
     }
-    b.path_stride = stride;
+    b.path_stride = pathStride(padded_range, lanes);
     b.path_offset = lanes;
     b.right_cost = take();
     b.right_index = take();
@@ -191,24 +206,45 @@ Status CostVolumeMatcher::compute(const cv::Mat& left_grey, const cv::Mat& right
   Workspace& ws = *workspace_;
   const simd::CostVolumeKernels& k = activeKernels();
   if (!ws.matches(W, H, left_grey.type(), o, passes, stripes)) {
+    const int padded_range = roundUp(o.disparity_range, 2 * k.lanes);
+    const int dmax = maxDisparity(o);
+    const int right_offset = std::max(0, dmax - mx);
+    const int right_length = roundUp(W + padded_range + std::abs(dmax) + right_offset + 2 * k.lanes, k.lanes);
+    const bool single_pass_wta = paths == 0 || (passes == 1 && paths == 4);
+    const int memories = paths == 0 ? stripes : std::max(passes, single_pass_wta ? 1 : stripes);
+    const int volumes = single_pass_wta ? 0 : passes;
+    // Refused before anything is allocated: a block cv::Mat cannot index, or more memory than
+    // a frame may take (a frame too large for its options is an error, not a crash).
+    const size_t pass_bytes = PassMemory::bytes(
+        PassMemory::bufferLanes(W, padded_range, o.window_size, k.lanes, paths > 0, right_length));
+    const size_t volume_bytes = static_cast<size_t>(W) * padded_range * H * 2;
+    const size_t total = memories * pass_bytes + volumes * volume_bytes;
+    if (pass_bytes > static_cast<size_t>(std::numeric_limits<int>::max()) ||
+        static_cast<size_t>(W) * padded_range > static_cast<size_t>(std::numeric_limits<int>::max()) ||
+        total > kMaxCostVolumeMemory) {
+      return Status::Error(
+          "a " + std::to_string(W) + "x" + std::to_string(H) + " image at " +
+          std::to_string(o.disparity_range) + " disparities needs " + std::to_string(total >> 20) +
+          " MiB of cost-volume memory (" + std::to_string(memories) + " row buffer(s) of " +
+          std::to_string(pass_bytes >> 20) + " MiB, " + std::to_string(volumes) + " stored volume(s) of " +
+          std::to_string(volume_bytes >> 20) + " MiB), more than the " +
+          std::to_string(kMaxCostVolumeMemory >> 20) + " MiB the matcher takes: fewer disparities, a "
+          "smaller image, or sgm4 on one thread (no stored volume)");
+    }
     ws.width = W, ws.height = H, ws.type = left_grey.type(), ws.passes = passes, ws.stripes = stripes;
     ws.options = o;
     ws.kernels = &k;
-    ws.padded_range = roundUp(o.disparity_range, 2 * k.lanes);
-    const int dmax = maxDisparity(o);
+    ws.padded_range = padded_range;
     ws.right_pad = std::max(0, dmax);
     ws.padded_cols = W + ws.right_pad + std::max(0, -dmax) + ws.padded_range + 4 * k.lanes;
     ws.right_padded.create(H, ws.padded_cols, CV_8UC1);
     ws.right_padded.setTo(0);
-    ws.right_offset = std::max(0, dmax - mx);
-    ws.right_length = roundUp(W + ws.padded_range + std::abs(dmax) + ws.right_offset + 2 * k.lanes, k.lanes);
-    const bool single_pass_wta = paths == 0 || (passes == 1 && paths == 4);
-    const int memories = paths == 0 ? stripes : std::max(passes, single_pass_wta ? 1 : stripes);
+    ws.right_offset = right_offset;
+    ws.right_length = right_length;
     ws.memory.resize(memories);
     for (PassMemory& m : ws.memory) {
       m.prepare(W, ws.padded_range, o.window_size, k.lanes, paths > 0, ws.right_length);
     }
-    const int volumes = single_pass_wta ? 0 : passes;
     for (int v = 0; v < 2; ++v) {
       if (v < volumes) {
         ws.volumes[v].create(H, W * ws.padded_range, CV_16UC1);

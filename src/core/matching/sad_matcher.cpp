@@ -1,6 +1,8 @@
 #include "embedded_stereo/core/sad_matcher.h"
 
 #include <algorithm>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -50,10 +52,10 @@ struct SadMatcher::Workspace {
   std::vector<cv::Mat> stripe_memory;  // one block per stripe
   std::vector<simd::StripeBuffers> buffers;
 
-  void prepare(int w, int h, int t, int win, int dmin, int drange, int nstripes) {
+  Status prepare(int w, int h, int t, int win, int dmin, int drange, int nstripes) {
     if (w == width && h == height && t == type && win == window && dmin == min_disparity &&
         drange == range && nstripes == stripes && kernels == &selectKernels()) {
-      return;
+      return Status::Ok();
     }
     width = w, height = h, type = t, window = win, min_disparity = dmin, range = drange;
     stripes = nstripes;
@@ -75,6 +77,13 @@ struct SadMatcher::Workspace {
     right_length = roundUp(w + padded_range + std::abs(dmax) + right_offset + lanes, lanes);
     const size_t bytes = (2 * (static_cast<size_t>(w + 1) * padded_range + padded_range) +
                           2 * static_cast<size_t>(right_length)) * lane_bytes + 64 * 6;
+    if (bytes > static_cast<size_t>(std::numeric_limits<int>::max())) {
+      width = 0;  // the buffers do not fit this geometry: the next call prepares again
+      return Status::Error("a " + std::to_string(w) + " pixel wide image at " + std::to_string(drange) +
+                           " disparities needs " + std::to_string(bytes >> 20) +
+                           " MiB of column sums per stripe, more than one buffer holds: fewer "
+                           "disparities or a narrower image");
+    }
     stripe_memory.resize(nstripes);
     buffers.resize(nstripes);
     for (int s = 0; s < nstripes; ++s) {
@@ -94,6 +103,7 @@ struct SadMatcher::Workspace {
       b.small_window_sums = take(static_cast<size_t>(padded_range) * lane_bytes);
       b.right_length = right_length;
     }
+    return Status::Ok();
   }
 };
 
@@ -158,8 +168,8 @@ Status checkMatchingInput(const cv::Mat& left, const cv::Mat& right, int window_
 }
 
 // The matching pass over prepared images into `out` (with the small window if asked).
-static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Mat& right,
-                    const MatcherOptions& o, bool small_window, MatchingEvidence* out);
+static Status runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Mat& right,
+                      const MatcherOptions& o, bool small_window, MatchingEvidence* out);
 
 Status SadMatcher::compute(const cv::Mat& left, const cv::Mat& right, MatchingEvidence* evidence) {
   Status s = checkMatchingInput(left, right, options_.window_size);
@@ -174,7 +184,8 @@ Status SadMatcher::compute(const cv::Mat& left, const cv::Mat& right, MatchingEv
   } else {
     evidence->small_window_disparity.release();
   }
-  runPass(workspace_.get(), left, right, options_, request_.small_window, evidence);
+  s = runPass(workspace_.get(), left, right, options_, request_.small_window, evidence);
+  if (!s.ok()) return s;
   if (request_.texture) {
     computeWindowVariance(left, options_.window_size, &evidence->texture);
   } else {
@@ -183,15 +194,16 @@ Status SadMatcher::compute(const cv::Mat& left, const cv::Mat& right, MatchingEv
   return Status::Ok();
 }
 
-static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Mat& right,
-                    const MatcherOptions& o, bool small_window, MatchingEvidence* out) {
+static Status runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Mat& right,
+                      const MatcherOptions& o, bool small_window, MatchingEvidence* out) {
   const int window = o.window_size;
   const int r = window / 2;
   const int rows = left.rows - 2 * r;  // centre rows r .. H-1-r
   int threads = o.threads > 0 ? o.threads : std::max(1, cv::getNumThreads());
   const int stripes = std::max(1, std::min(threads, rows / std::max(1, 2 * window)));
-  ws->prepare(left.cols, left.rows, left.type(), window, o.min_disparity, o.disparity_range,
-              stripes);
+  const Status s = ws->prepare(left.cols, left.rows, left.type(), window, o.min_disparity,
+                               o.disparity_range, stripes);
+  if (!s.ok()) return s;
   const cv::Mat* l = &left;
   const cv::Mat* rt = &right;
   if (ws->wide && left.type() == CV_8UC1) {
@@ -233,6 +245,7 @@ static void runPass(SadMatcher::Workspace* ws, const cv::Mat& left, const cv::Ma
   } else {
     cv::parallel_for_(cv::Range(0, stripes), body, stripes);
   }
+  return Status::Ok();
 }
 
 }  // namespace embedded_stereo

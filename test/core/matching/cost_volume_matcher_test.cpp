@@ -166,6 +166,66 @@ TEST(CostVolumeMatcher, EqualsReferenceAtTheLimits) {
   expectMatchesReference(left, right, o, false);
 }
 
+// Ranges of whole pixel vectors (16 lanes baseline, 32 AVX2): no padding lanes, so the
+// winner-take-all's unrolled spans (2, 4 and 8 vectors: the presets' 128) and the cost rows
+// without padding run; images wider than the range.
+TEST(CostVolumeMatcher, EqualsReferenceWithRangesOfWholeVectors) {
+  cv::Mat left, right;
+  makePair(21, 170, CV_8UC1, 11, 17, &left, &right);
+  for (int range : {32, 64, 128}) {
+    for (Aggregation a : {Aggregation::kWindow, Aggregation::kSgm4, Aggregation::kSgm8}) {
+      MatcherOptions o;
+      o.cost = MatchingCost::kCensus;
+      o.aggregation = a;
+      o.window_size = a == Aggregation::kWindow ? 3 : 1;
+      o.census_width = 5, o.census_height = 5;
+      o.min_disparity = range == 64 ? -5 : 0;
+      o.disparity_range = range;
+      o.sgm_p1 = 6, o.sgm_p2 = 90, o.sgm_p2_gradient = 16;
+      o.threads = range == 32 ? 2 : 1;
+      expectMatchesReference(left, right, o, false);
+      if (HasFatalFailure()) return;
+    }
+  }
+}
+
+// A frame whose buffers cannot be indexed, or would take more than kMaxCostVolumeMemory, is
+// refused with the reason before anything that large is allocated; the matcher stays usable.
+TEST(CostVolumeMatcher, RefusesFramesTooLargeForItsMemory) {
+  MatcherOptions o;
+  o.cost = MatchingCost::kCensus;
+  o.census_width = 9, o.census_height = 7;
+  o.aggregation = Aggregation::kWindow;
+  o.window_size = 21;
+  o.disparity_range = 1024;
+  o.threads = 1;
+  CostVolumeMatcher matcher;
+  ASSERT_TRUE(matcher.setOptions(o).ok());
+  MatchingEvidence e;
+  // 21 + 3 rows of 45000 x 1024 uint16 costs: one block over 2^31 bytes (it would wrap as int).
+  const cv::Mat wide(27, 45000, CV_8UC1, cv::Scalar(0));
+  Status s = matcher.compute(wide, wide, &e);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("MiB of cost-volume memory"), std::string::npos) << s.message();
+  // Eight paths store a whole volume: 2100 x 1000 x 1024 x 2 bytes is over 4 GiB.
+  o.aggregation = Aggregation::kSgm8;
+  o.window_size = 1;
+  ASSERT_TRUE(matcher.setOptions(o).ok());
+  const cv::Mat big(1000, 2100, CV_8UC1, cv::Scalar(0));
+  s = matcher.compute(big, big, &e);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("4096 MiB"), std::string::npos) << s.message();
+  // The same matcher then matches a frame that fits, exactly.
+  cv::Mat left, right;
+  makePair(30, 60, CV_8UC1, 5, 8, &left, &right);
+  o.disparity_range = 16;
+  ASSERT_TRUE(matcher.setOptions(o).ok());
+  ASSERT_TRUE(matcher.compute(left, right, &e).ok());
+  MatchingEvidence ref;
+  ASSERT_TRUE(computeReferenceCostVolumeEvidence(left, right, o, &ref).ok());
+  expectSameEvidence(e, ref, "after the refusals");
+}
+
 TEST(CostVolumeMatcher, RepeatedCallsReuseBuffersAndStayExact) {
   cv::Mat l1, r1, l2, r2;
   makePair(30, 50, CV_8UC1, 4, 3, &l1, &r1);

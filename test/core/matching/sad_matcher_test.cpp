@@ -194,5 +194,29 @@ TEST(SadMatcher, RejectsBadInputWithReasons) {
   EXPECT_FALSE(m.setOptions(o).ok());
 }
 
+// A stripe's column sums must fit one buffer: 2 x 270000 x 1024 uint32 sums (17x17 windows
+// take 32-bit costs) is over 2^31 bytes; refused with the reason, and the matcher stays usable.
+TEST(SadMatcher, RefusesImagesTooWideForItsBuffers) {
+  MatcherOptions o;
+  o.window_size = 17;
+  o.disparity_range = 1024;
+  o.threads = 1;
+  SadMatcher m;
+  ASSERT_TRUE(m.setOptions(o).ok());
+  MatchingEvidence e;
+  const cv::Mat wide(17, 270000, CV_8UC1, cv::Scalar(0));
+  const Status s = m.compute(wide, wide, &e);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("MiB of column sums"), std::string::npos) << s.message();
+  const cv::Mat left = randomImage(30, 60, CV_8UC1, 3);
+  const cv::Mat right = shiftedCopy(left, -4, 2);
+  o.disparity_range = 16;
+  ASSERT_TRUE(m.setOptions(o).ok());
+  ASSERT_TRUE(m.compute(left, right, &e).ok());
+  MatchingEvidence ref;
+  ASSERT_TRUE(computeReferenceEvidence(left, right, o, {}, &ref).ok());
+  expectSameEvidence(e, ref, "after the refusal");
+}
+
 }  // namespace
 }  // namespace embedded_stereo
