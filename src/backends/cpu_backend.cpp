@@ -8,6 +8,8 @@ BackendCapabilities CpuBackend::capabilities() const {
   BackendCapabilities c;
   c.name = "cpu";
   c.min_window_size = 1;  // validate() allows 1 with a census cost or semi-global aggregation
+  c.costs = {MatchingCost::kSad, MatchingCost::kCensus, MatchingCost::kCensusSad};
+  c.aggregations = {Aggregation::kWindow, Aggregation::kSgm4, Aggregation::kSgm8};
   return c;
 }
 
@@ -25,6 +27,9 @@ Status CpuBackend::compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
                            MatchingEvidence* evidence) {
   Status s = checkMatchingInput(left_grey, right_grey, options().window_size);
   if (!s.ok()) return s;
+  // The matchers release the texture plane (they do not compute it): held here, it is refilled
+  // in place below like every other plane of the evidence, without an allocation per frame.
+  cv::Mat texture = request().texture ? evidence->texture : cv::Mat();
   if (usesBlockMatcher(options())) {
     // The filtered images are the inputs themselves without a prefilter, else views of the
     // buffers below: the buffers never alias an input (the caller may free it after the frame).
@@ -39,7 +44,10 @@ Status CpuBackend::compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
   }
   if (!s.ok()) return s;
   // Texture describes the scene, not the prefilter: from the unfiltered image.
-  if (request().texture) computeWindowVariance(left_grey, options().window_size, &evidence->texture);
+  if (request().texture) {
+    evidence->texture = texture;
+    computeWindowVariance(left_grey, options().window_size, &evidence->texture);
+  }
   return Status::Ok();
 }
 

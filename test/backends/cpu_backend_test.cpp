@@ -88,6 +88,18 @@ TEST(CpuBackend, CensusAndSemiGlobalOptionsRunTheCostVolumeMatcher) {
   cv::patchNaNs(got_texture, -1);  // NaN where the window leaves the image, in both
   cv::patchNaNs(texture, -1);
   EXPECT_EQ(cv::norm(got_texture, texture, cv::NORM_INF), 0);
+  // The next frame refills the same texture plane in place (no allocation per frame; the
+  // header held here keeps the old buffer alive, so a new one could not get its address).
+  const cv::Mat previous_texture = got.texture;
+  cv::Mat left2, right2;
+  makePair(8, &left2, &right2);
+  ASSERT_TRUE(backend.compute(left2, right2, &got).ok());
+  EXPECT_EQ(got.texture.data, previous_texture.data);
+  computeWindowVariance(left2, o.window_size, &texture);
+  got_texture = got.texture.clone();
+  cv::patchNaNs(got_texture, -1);
+  cv::patchNaNs(texture, -1);
+  EXPECT_EQ(cv::norm(got_texture, texture, cv::NORM_INF), 0);
 
   request = EvidenceRequest();
   request.small_window = true;
@@ -103,6 +115,32 @@ TEST(CpuBackend, CensusAndSemiGlobalOptionsRunTheCostVolumeMatcher) {
   EXPECT_NE(t.message().find("texture check needs window_size >= 3"), std::string::npos)
       << t.message();
   EXPECT_FALSE(backend.request().texture) << "the previous configuration stays";
+}
+
+// A backend that states only its name (as a plugin written before census costs and
+// semi-global aggregation would) is taken to do the thesis's SAD over the window: it refuses
+// the others instead of being handed options it would ignore.
+TEST(StereoBackend, CapabilitiesDefaultToSadOverTheWindow) {
+  struct NamedOnly : StereoBackend {
+    BackendCapabilities capabilities() const override {
+      BackendCapabilities c;
+      c.name = "named_only";
+      return c;
+    }
+    Status compute(const cv::Mat&, const cv::Mat&, MatchingEvidence*) override { return Status::Ok(); }
+    Status onConfigure(const MatcherOptions&, const EvidenceRequest&) override { return Status::Ok(); }
+  } backend;
+  MatcherOptions o = options(Prefilter::kSobelX);
+  EXPECT_TRUE(backend.configure(o).ok());
+  o.cost = MatchingCost::kCensus;
+  Status s = backend.configure(o);
+  EXPECT_NE(s.message().find("has no matching cost 'census'"), std::string::npos) << s.message();
+  o.cost = MatchingCost::kSad;
+  o.aggregation = Aggregation::kSgm4;
+  s = backend.configure(o);
+  EXPECT_NE(s.message().find("has no aggregation 'sgm4'"), std::string::npos) << s.message();
+  CpuBackend cpu;
+  EXPECT_TRUE(cpu.configure(o).ok()) << "the CPU backend does every cost and aggregation";
 }
 
 }  // namespace

@@ -32,8 +32,10 @@ struct BackendCapabilities {
   std::vector<Prefilter> prefilters{Prefilter::kNone, Prefilter::kGaussian, Prefilter::kLoG,
                                     Prefilter::kSobelX};
   std::vector<Subpixel> subpixel{Subpixel::kOff, Subpixel::kEquiangular, Subpixel::kParabola};
-  std::vector<MatchingCost> costs{MatchingCost::kSad, MatchingCost::kCensus, MatchingCost::kCensusSad};
-  std::vector<Aggregation> aggregations{Aggregation::kWindow, Aggregation::kSgm4, Aggregation::kSgm8};
+  // The thesis's SAD over the window unless a backend says more (the CPU backend does all), so
+  // that a backend written before census and semi-global existed refuses them.
+  std::vector<MatchingCost> costs{MatchingCost::kSad};
+  std::vector<Aggregation> aggregations{Aggregation::kWindow};
   // Why costs or aggregations are limited (the refusal says it), e.g. what the FPGA core lacks.
   std::string matching_limit;
 };
