@@ -2,9 +2,10 @@
 # The sanitizer net (issue 7): builds embedded_stereo with AddressSanitizer and
 # UndefinedBehaviorSanitizer in a workspace of its own and runs, in that build,
 #   1. every gtest of the ROS-free layers (test/core, test/backends: the FPGA device model, its
-#      driver and fpga_emulator processes included) but the *_quality_test ones, which measure
-#      the presets on full-size real scenes (minutes under ASan) through the same code that the
-#      unit tests run here against their brute-force references;
+#      driver and fpga_emulator processes included) but the three *_quality_test ones, which
+#      measure the presets on full-size real scenes (minutes under ASan) through the same code
+#      that the unit tests run here against their brute-force references (quality_test, the
+#      thesis's SAD on Middlebury and Aloe, stays: 4 s under ASan here);
 #   2. the fuzz run of the tools' readers (tool_readers_fuzz_test) with
 #      EMBEDDED_STEREO_FUZZ_ITERATIONS inputs per reader (default 2000), seeded;
 #   3. the hardening rostest (test/rostest/hardening.test), the nodelet manager started with
@@ -29,6 +30,8 @@ FUZZ_ITERATIONS="${EMBEDDED_STEREO_FUZZ_ITERATIONS:-2000}"
 export ROS_HOME="${ROS_HOME:-$WS/ros_home}"
 rm -rf "$LOGS"
 mkdir -p "$RESULTS" "$REPORTS"
+# No result file until the build is done: an earlier run's must not stand for this one.
+rm -f "$RESULTS/sanitize.xml"
 
 SANITIZE="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 # -O1 -g1 (line tables for the reports' stacks): the AVX2 kernel alone compiles in 32 s here,

@@ -41,10 +41,11 @@ if [[ $run_status -ne 0 ]]; then
 fi
 
 # The nets with builds of their own; each writes its JUnit file into $RESULTS/nets (a failing
-# net's cases say why, so their exit status is not needed here). The sanitizer net took 910 to
-# 1230 s here (an 11- to 16-minute ASan build, then the steps; CI's machine has run 1.5x slower,
-# about 1850 s for it); the build, run_tests and the install check took about 1800 s on CI in
-# all, so a net that hits its 2900 s cap still leaves the whole run inside CI's 90 minutes.
+# net's cases say why, so their exit status is not needed here). The sanitizer net took 520 to
+# 1230 s here in recent runs (a 6- to 16-minute ASan build, then the steps; CI's machine has run
+# 1.5x slower, up to about 1850 s for it); the build, run_tests and the install check took about
+# 1800 s on CI in all, so a net that hits its 2900 s cap still leaves the whole run inside CI's
+# 90 minutes.
 if [[ "${EMBEDDED_STEREO_NETS:-1}" != 0 ]]; then
   mkdir -p "$RESULTS/nets"
   EMBEDDED_STEREO_NET_RESULTS="$RESULTS/nets" timeout --kill-after=60 2900 \
