@@ -49,6 +49,8 @@
   <test_depend>rostest</test_depend>
   <test_depend>std_srvs</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- objdump: test/core/simd/kernel_isolation_test.cpp -->
+  <test_depend>binutils</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -24,6 +24,8 @@ PACKAGES=(
   # libraries and tests
   libopencv-dev python3-opencv libeigen3-dev libyaml-cpp-dev python3-yaml
   libgtest-dev google-mock libbenchmark-dev libstd-srvs-dev
+  # objdump, for the SIMD isolation test (build-essential brings it too)
+  binutils
   # the RTL SAD core: Verilator (co-simulation, built into the FPGA backend), yosys (hw/synth.sh)
   verilator yosys
   # demo: the Aloe pair, plots, a virtual display for screenshots
