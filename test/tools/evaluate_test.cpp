@@ -75,6 +75,18 @@ int column(const std::string& file, const std::string& name) {
   return -1;
 }
 
+// left.png, right.png and gt.png (scale 8) in `dir`: a fronto-parallel random-texture plane at
+// `disparity`, its ground truth known inside `known` only.
+bool writePlaneScene(const std::string& dir, cv::Size size, int disparity, cv::Rect known, unsigned seed) {
+  const cv::Mat right = testing_support::randomImage(size.height, size.width, CV_8UC1, seed);
+  cv::Mat left(size, CV_8UC1, cv::Scalar(0));
+  for (int x = disparity; x < size.width; ++x) right.col(x - disparity).copyTo(left.col(x));
+  cv::Mat gt(size, CV_8UC1, cv::Scalar(0));
+  gt(known).setTo(disparity * 8);
+  return cv::imwrite(dir + "/left.png", left) && cv::imwrite(dir + "/right.png", right) &&
+         cv::imwrite(dir + "/gt.png", gt);
+}
+
 TEST(EvaluateTool, BadArgumentsAreUsageErrors) {
   std::string err;
   EXPECT_EQ(run({}, &err), tools::kExitBadUsage);
@@ -99,13 +111,7 @@ TEST(EvaluateTool, MissingSceneFailsWithItsName) {
 TEST(EvaluateTool, SyntheticPlaneIsMatchedExactly) {
   const std::string dir = makeTempDir();
   ASSERT_FALSE(dir.empty());
-  const cv::Mat right = testing_support::randomImage(40, 64, CV_8UC1, 7);
-  cv::Mat left(40, 64, CV_8UC1, cv::Scalar(0));
-  for (int x = 4; x < 64; ++x) right.col(x - 4).copyTo(left.col(x));
-  cv::Mat gt(40, 64, CV_8UC1, cv::Scalar(0));
-  gt(cv::Rect(12, 4, 48, 32)).setTo(4 * 8);  // known in the interior only, scale 8
-  ASSERT_TRUE(cv::imwrite(dir + "/left.png", left) && cv::imwrite(dir + "/right.png", right) &&
-              cv::imwrite(dir + "/gt.png", gt));
+  ASSERT_TRUE(writePlaneScene(dir, cv::Size(64, 40), 4, cv::Rect(12, 4, 48, 32), 7));
   const std::string out = dir + "/out";
   std::string err;
   ASSERT_EQ(run({"--left", dir + "/left.png", "--right", dir + "/right.png", "--gt", dir + "/gt.png",
@@ -135,13 +141,7 @@ TEST(EvaluateTool, SyntheticPlaneIsMatchedExactly) {
 TEST(EvaluateTool, OutdoorPresetsAreEvaluated) {
   const std::string dir = makeTempDir();
   ASSERT_FALSE(dir.empty());
-  const cv::Mat right = testing_support::randomImage(48, 180, CV_8UC1, 9);
-  cv::Mat left(48, 180, CV_8UC1, cv::Scalar(0));
-  for (int x = 6; x < 180; ++x) right.col(x - 6).copyTo(left.col(x));
-  cv::Mat gt(48, 180, CV_8UC1, cv::Scalar(0));
-  gt(cv::Rect(20, 8, 150, 32)).setTo(6 * 8);  // known in the interior only, scale 8
-  ASSERT_TRUE(cv::imwrite(dir + "/left.png", left) && cv::imwrite(dir + "/right.png", right) &&
-              cv::imwrite(dir + "/gt.png", gt));
+  ASSERT_TRUE(writePlaneScene(dir, cv::Size(180, 48), 6, cv::Rect(20, 8, 150, 32), 9));
   const std::string out = dir + "/out";
   std::string err;
   ASSERT_EQ(run({"--left", dir + "/left.png", "--right", dir + "/right.png", "--gt", dir + "/gt.png",
