@@ -71,8 +71,7 @@ BackendCapabilities FpgaBackend::capabilities() const {
   c.prefilters.clear();
   if (fpga::limits::kPrefilterNone) c.prefilters.push_back(Prefilter::kNone);
   if (fpga::limits::kPrefilterXSobel) c.prefilters.push_back(Prefilter::kSobelX);
-  c.costs = {MatchingCost::kSad};
-  c.aggregations = {Aggregation::kWindow};
+  // costs and aggregations: the defaults, SAD over the window.
   c.matching_limit = "the FPGA core computes SAD over the window only; census costs and "
                      "semi-global aggregation run on the cpu backend";
   return c;

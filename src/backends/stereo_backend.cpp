@@ -41,11 +41,7 @@ Status checkCapabilities(const MatcherOptions& o, const EvidenceRequest& request
   return Status::Ok();
 }
 
-Status StereoBackend::configure(const MatcherOptions& options, const EvidenceRequest& request) {
-  Status s = validate(options);
-  if (!s.ok()) return s;
-  s = checkCapabilities(options, request, capabilities());
-  if (!s.ok()) return s;
+Status checkEvidenceRequest(const MatcherOptions& options, const EvidenceRequest& request) {
   if (request.small_window && !usesBlockMatcher(options)) {
     return Status::Error("the multi-window check needs the SAD block matcher (cost sad, "
                          "aggregation window), not cost " + std::string(toString(options.cost)) +
@@ -59,6 +55,25 @@ Status StereoBackend::configure(const MatcherOptions& options, const EvidenceReq
                          "variance over the matching window, 0 over one pixel, so it would "
                          "reject every pixel");
   }
+  return Status::Ok();
+}
+
+EvidenceRequest possibleEvidence(const MatcherOptions& options) {
+  EvidenceRequest small_window, texture, possible;
+  small_window.small_window = true;
+  texture.texture = true;
+  possible.small_window = checkEvidenceRequest(options, small_window).ok();
+  possible.texture = checkEvidenceRequest(options, texture).ok();
+  return possible;
+}
+
+Status StereoBackend::configure(const MatcherOptions& options, const EvidenceRequest& request) {
+  Status s = validate(options);
+  if (!s.ok()) return s;
+  s = checkCapabilities(options, request, capabilities());
+  if (!s.ok()) return s;
+  s = checkEvidenceRequest(options, request);
+  if (!s.ok()) return s;
   s = onConfigure(options, request);
   if (!s.ok()) return s;
   options_ = options;

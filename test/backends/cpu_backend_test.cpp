@@ -143,5 +143,28 @@ TEST(StereoBackend, CapabilitiesDefaultToSadOverTheWindow) {
   EXPECT_TRUE(cpu.configure(o).ok()) << "the CPU backend does every cost and aggregation";
 }
 
+// The optional planes the options can give are the ones configure() accepts: both with the SAD
+// block matcher at window 5 or more, texture only at window 3, neither for census at window 1.
+TEST(StereoBackend, PossibleEvidenceIsWhatConfigureAccepts) {
+  CpuBackend backend;
+  MatcherOptions sad = options(Prefilter::kSobelX);
+  MatcherOptions sad3 = sad;
+  sad3.window_size = 3;
+  MatcherOptions census = sad;
+  census.cost = MatchingCost::kCensus;
+  census.aggregation = Aggregation::kSgm8;
+  census.window_size = 1;
+  for (const MatcherOptions& o : {sad, sad3, census}) {
+    const EvidenceRequest possible = possibleEvidence(o);
+    EXPECT_TRUE(backend.configure(o, possible).ok()) << o.window_size;
+    EvidenceRequest all;
+    all.small_window = all.texture = true;
+    EXPECT_EQ(backend.configure(o, all).ok(), possible.small_window && possible.texture) << o.window_size;
+  }
+  EXPECT_TRUE(possibleEvidence(sad).small_window && possibleEvidence(sad).texture);
+  EXPECT_TRUE(!possibleEvidence(sad3).small_window && possibleEvidence(sad3).texture);
+  EXPECT_TRUE(!possibleEvidence(census).small_window && !possibleEvidence(census).texture);
+}
+
 }  // namespace
 }  // namespace embedded_stereo

@@ -99,4 +99,11 @@ class StereoBackend {
 Status checkCapabilities(const MatcherOptions& options, const EvidenceRequest& request,
                          const BackendCapabilities& capabilities);
 
+// Whether matching with `options` can give the requested optional planes at all, on any
+// backend (configure() refuses with this reason): the small-window disparity needs the SAD
+// block matcher at window_size >= 5, texture (the variance over the window) window_size >= 3.
+Status checkEvidenceRequest(const MatcherOptions& options, const EvidenceRequest& request);
+// Every optional plane that checkEvidenceRequest() allows with `options`.
+EvidenceRequest possibleEvidence(const MatcherOptions& options);
+
 }  // namespace embedded_stereo

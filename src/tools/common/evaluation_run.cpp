@@ -139,13 +139,12 @@ Status runConfiguration(const EvaluationConfiguration& configuration, const cv::
   ConfidenceFilter filter;
   s = filter.setOptions(options.confidence);
   if (!s.ok()) return s;
-  // Every optional plane the matcher can give, so that each confidence method it allows can
-  // be analysed on this evidence: texture needs a window of 3 or more, the small window the SAD
-  // block matcher at 5 or more (census and semi-global presets run with window 1).
+  // Every optional plane the options can give, so that each confidence method they allow can
+  // be analysed on this evidence (census and semi-global presets at window 1 give neither).
   EvidenceRequest request = filter.evidenceRequest();
-  const int window = options.matcher.window_size;
-  request.texture = request.texture || window >= 3;
-  request.small_window = request.small_window || (usesBlockMatcher(options.matcher) && window >= 5);
+  const EvidenceRequest possible = possibleEvidence(options.matcher);
+  request.texture = request.texture || possible.texture;
+  request.small_window = request.small_window || possible.small_window;
   CpuBackend backend;
   s = backend.configure(options.matcher, request);
   if (!s.ok()) return Status::Error("configuration '" + configuration.name + "': " + s.message());
