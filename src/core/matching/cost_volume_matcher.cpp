@@ -79,9 +79,9 @@ struct PassMemory {
     return total;
   }
 
-  // compute() has checked the size: one block of at most INT_MAX bytes.
-  void prepare(int width, int padded_range, int window, int lanes, bool paths, int right_length) {
-    const std::vector<size_t> sizes = bufferLanes(width, padded_range, window, lanes, paths, right_length);
+  // One block of the buffers of `sizes` (bufferLanes(); compute() has checked that the block
+  // is at most INT_MAX bytes).
+  void prepare(const std::vector<size_t>& sizes, int padded_range, int lanes, bool paths, int right_length) {
     memory.create(1, static_cast<int>(bytes(sizes)), CV_8UC1);
     uint8_t* p = memory.data;
     size_t next = 0;
@@ -215,13 +215,14 @@ Status CostVolumeMatcher::compute(const cv::Mat& left_grey, const cv::Mat& right
     const int volumes = single_pass_wta ? 0 : passes;
     // Refused before anything is allocated: a block cv::Mat cannot index, or more memory than
     // a frame may take (a frame too large for its options is an error, not a crash).
-    const size_t pass_bytes = PassMemory::bytes(
-        PassMemory::bufferLanes(W, padded_range, o.window_size, k.lanes, paths > 0, right_length));
+    // (A pass block holds rows of W * padded_range lanes of 2 bytes: within INT_MAX, so are the
+    // volumes' rows.)
+    const std::vector<size_t> pass_sizes =
+        PassMemory::bufferLanes(W, padded_range, o.window_size, k.lanes, paths > 0, right_length);
+    const size_t pass_bytes = PassMemory::bytes(pass_sizes);
     const size_t volume_bytes = static_cast<size_t>(W) * padded_range * H * 2;
     const size_t total = memories * pass_bytes + volumes * volume_bytes;
-    if (pass_bytes > static_cast<size_t>(std::numeric_limits<int>::max()) ||
-        static_cast<size_t>(W) * padded_range > static_cast<size_t>(std::numeric_limits<int>::max()) ||
-        total > kMaxCostVolumeMemory) {
+    if (pass_bytes > static_cast<size_t>(std::numeric_limits<int>::max()) || total > kMaxCostVolumeMemory) {
       return Status::Error(
           "a " + std::to_string(W) + "x" + std::to_string(H) + " image at " +
           std::to_string(o.disparity_range) + " disparities needs " + std::to_string(total >> 20) +
@@ -243,7 +244,7 @@ Status CostVolumeMatcher::compute(const cv::Mat& left_grey, const cv::Mat& right
     ws.right_length = right_length;
     ws.memory.resize(memories);
     for (PassMemory& m : ws.memory) {
-      m.prepare(W, ws.padded_range, o.window_size, k.lanes, paths > 0, ws.right_length);
+      m.prepare(pass_sizes, ws.padded_range, k.lanes, paths > 0, ws.right_length);
     }
     for (int v = 0; v < 2; ++v) {
       if (v < volumes) {

@@ -74,8 +74,8 @@ TEST(SimdKernels, NoCodeBeyondTheBaselineOutsideTheAvx2Kernels) {
   ASSERT_TRUE(pipe) << command;
   std::string function, line;
   std::map<std::string, std::string> offending;  // function -> its first such instruction
-  int avx2_functions_with_ymm = 0, instructions = 0;
-  std::set<std::string> counted;
+  int instructions = 0;
+  std::set<std::string> avx2_functions_with_ymm;
   char buffer[4096];
   while (fgets(buffer, sizeof buffer, pipe.get()) != nullptr) {
     line = buffer;
@@ -95,9 +95,7 @@ TEST(SimdKernels, NoCodeBeyondTheBaselineOutsideTheAvx2Kernels) {
                                  operands.find("%ymm") != std::string::npos ||
                                  operands.find("%zmm") != std::string::npos;
     if (namedForAvx2(function)) {
-      if (operands.find("%ymm") != std::string::npos && counted.insert(function).second) {
-        ++avx2_functions_with_ymm;
-      }
+      if (operands.find("%ymm") != std::string::npos) avx2_functions_with_ymm.insert(function);
       continue;
     }
     const bool vex = mnemonic.size() > 1 && mnemonic[0] == 'v' && vector_register;
@@ -107,7 +105,7 @@ TEST(SimdKernels, NoCodeBeyondTheBaselineOutsideTheAvx2Kernels) {
   }
   ASSERT_GT(instructions, 1000) << "no disassembly of " << library << " (is objdump installed?)";
   // Not vacuous: the AVX2 kernels are in this library and the parse sees their ymm code.
-  EXPECT_GT(avx2_functions_with_ymm, 0) << "no AVX2 kernel found in " << library;
+  EXPECT_FALSE(avx2_functions_with_ymm.empty()) << "no AVX2 kernel found in " << library;
   std::ostringstream list;
   int shown = 0;
   for (const auto& f : offending) {
