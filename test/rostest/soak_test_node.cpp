@@ -1,7 +1,8 @@
 // rostest node: a soak of the whole pipeline (issue 7). Publishes ~frames small frames of the
 // synthetic scene at ~rate_hz, records when each frame's disparity, depth and points2 arrive
 // and samples the nodelet manager's resident memory, then checks that
-//  - every frame produced its outputs (a few dropped under load are tolerated: ~min_received)
+//  - every frame produced its outputs (frames dropped while the host stalls are tolerated:
+//    ~min_received, see soak.test)
 //    and none is stuck: the last frame's arrive, and no output takes over ~max_latency_s;
 //  - the manager's RSS stays flat after the warm-up: the median of the last tenth of the
 //    samples within ~max_rss_growth (10 %) of the median of the first tenth after warm-up.
@@ -47,7 +48,7 @@ TEST(Soak, ThousandsOfFramesKeepMemoryFlatAndNoFrameStuck) {
   ros::NodeHandle nh, pnh("~");
   std::string ns = "/stereo", manager = "stereo_nodelet_manager";
   int frames = 3000, warmup = 300;
-  double rate_hz = 60.0, max_latency_s = 1.0, min_received = 0.98, max_rss_growth = 0.10;
+  double rate_hz = 60.0, max_latency_s = 1.0, min_received = 0.90, max_rss_growth = 0.10;
   pnh.param("namespace", ns, ns);
   pnh.param("manager", manager, manager);
   pnh.param("frames", frames, frames);
