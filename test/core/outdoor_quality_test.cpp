@@ -8,16 +8,22 @@
 //  - sparse: D1 among valid pixels and density, held to what the preset reaches
 //    (docs/presets.md; the 0.5 x SGBM at 0.9 x its density is not reached and is
 //    printed, not asserted: see the table).
-// Besides the targets, the levels the presets reach are guarded with a small margin.
+// Besides the targets, the levels the presets reach are guarded with a small margin. It also
+// prints what the sparse preset's bad pixels are (docs/presets.md quotes it): how far off, in
+// blobs how large, and the medians with each scene's largest bad blob taken out by hand.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "embedded_stereo/core/evaluation/disparity_metrics.h"
+#include "embedded_stereo/core/evaluation/evaluation_input.h"
 #include "embedded_stereo/core/evaluation/evaluation_scene.h"
 #include "embedded_stereo/core/evaluation/stereo_sgbm_anchor.h"
 #include "../support/preset_options.h"
@@ -51,9 +57,21 @@ constexpr ReachedLevels kReached[] = {
 constexpr double kLevelMargin = 0.05;
 constexpr double kDensityMargin = 0.005;
 
+// The sparse output's D1-bad pixels: how many are near the threshold, how many in small blobs
+// (8-connected), the largest blob (mean disparity and ground truth over it), and the metrics
+// with that blob invalidated (an oracle no check has).
+struct BadPixels {
+  int bad = 0, near_threshold = 0, in_small_blobs = 0, largest_blob = 0;
+  double blob_disparity = 0.0, blob_ground_truth = 0.0;
+  DisparityMetrics without_largest_blob;
+};
+constexpr double kNearThreshold = 4.5;  // px: "just over" the 3 px line
+constexpr int kSmallBlob = 50;          // pixels
+
 struct SceneResult {
   std::string name, family;
   DisparityMetrics dense, sparse, sgbm;
+  BadPixels sparse_bad;
 };
 
 void loadPreset(const std::string& file, PresetOptions* preset) {
@@ -65,6 +83,41 @@ void loadPreset(const std::string& file, PresetOptions* preset) {
 void evaluate(const cv::Mat& disparity, const EvaluationScene& scene, DisparityMetrics* m) {
   const Status s = evaluateDisparity(disparity, scene.ground_truth, scene.nonocc, 3.0, m);
   ASSERT_TRUE(s.ok()) << s.message();
+}
+
+void describeBadPixels(const cv::Mat& disparity, const EvaluationScene& scene, BadPixels* b) {
+  // Bad where evaluateDisparity() counts a D1 outlier.
+  cv::Mat bad(disparity.size(), CV_8UC1, cv::Scalar(0));
+  for (int y = 0; y < disparity.rows; ++y) {
+    const float* d = disparity.ptr<float>(y);
+    const float* gt = scene.ground_truth.ptr<float>(y);
+    const uchar* in_mask = scene.nonocc.empty() ? nullptr : scene.nonocc.ptr<uchar>(y);
+    for (int x = 0; x < disparity.cols; ++x) {
+      if (in_mask != nullptr && in_mask[x] != 255) continue;
+      if (!isKnownGroundTruth(gt[x]) || !std::isfinite(d[x])) continue;
+      const double error = std::abs(static_cast<double>(d[x]) - gt[x]);
+      if (!isD1Bad(error, gt[x])) continue;
+      bad.at<uchar>(y, x) = 255;
+      ++b->bad;
+      if (error <= kNearThreshold) ++b->near_threshold;
+    }
+  }
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(bad, labels, stats, centroids, 8, CV_32S);
+  int largest = 0;
+  for (int i = 1; i < n; ++i) {
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    if (area < kSmallBlob) b->in_small_blobs += area;
+    if (area > b->largest_blob) b->largest_blob = area, largest = i;
+  }
+  cv::Mat without = disparity.clone();
+  if (largest > 0) {
+    const cv::Mat blob = labels == largest;
+    b->blob_disparity = cv::mean(disparity, blob)[0];
+    b->blob_ground_truth = cv::mean(scene.ground_truth, blob)[0];
+    without.setTo(std::numeric_limits<float>::quiet_NaN(), blob);
+  }
+  evaluate(without, scene, &b->without_largest_blob);
 }
 
 void evaluateScene(const std::string& name, const PresetOptions& dense, const PresetOptions& sparse,
@@ -83,6 +136,8 @@ void evaluateScene(const std::string& name, const PresetOptions& dense, const Pr
   ASSERT_NO_FATAL_FAILURE(evaluate(d, scene, &r->dense));
   ASSERT_TRUE(testing_support::runPreset(sparse, left, right, &d).ok());
   ASSERT_NO_FATAL_FAILURE(evaluate(d, scene, &r->sparse));
+  ASSERT_NO_FATAL_FAILURE(describeBadPixels(d, scene, &r->sparse_bad));
+  EXPECT_EQ(r->sparse_bad.bad, r->sparse.d1_bad) << "the breakdown counts other pixels than D1";
   // SGBM at the evaluation tool's range for the scene, rounded up to 16.
   StereoSgbmOptions o;
   o.disparity_range = anchorDisparityRange(sceneDisparityRange(scene));
@@ -102,10 +157,11 @@ double median(std::vector<double> v) {
 struct FamilyMedians {
   double dense_d1_or_missing, sparse_d1, sparse_density;
   double sgbm_d1_or_missing, sgbm_d1, sgbm_density;
+  double sparse_d1_without_largest_blob, sparse_density_without_largest_blob;
 };
 
 FamilyMedians familyMedians(const std::vector<SceneResult>& results, const std::string& family) {
-  std::vector<double> a, b, c, d, e, f;
+  std::vector<double> a, b, c, d, e, f, g, h;
   for (const SceneResult& r : results) {
     if (r.family != family) continue;
     a.push_back(r.dense.d1_or_missing_rate);
@@ -114,8 +170,10 @@ FamilyMedians familyMedians(const std::vector<SceneResult>& results, const std::
     d.push_back(r.sgbm.d1_or_missing_rate);
     e.push_back(r.sgbm.d1_rate);
     f.push_back(r.sgbm.density);
+    g.push_back(r.sparse_bad.without_largest_blob.d1_rate);
+    h.push_back(r.sparse_bad.without_largest_blob.density);
   }
-  return {median(a), median(b), median(c), median(d), median(e), median(f)};
+  return {median(a), median(b), median(c), median(d), median(e), median(f), median(g), median(h)};
 }
 
 TEST(OutdoorQualityTest, PresetsLoadAndValidate) {
@@ -156,6 +214,18 @@ TEST(OutdoorQualityTest, PresetsAgainstSgbmOnKittiAndEth3d) {
                 100 * r.sparse.d1_rate, 100 * r.sgbm.d1_rate, 100 * r.sparse.density,
                 100 * r.sgbm.density);
   }
+  std::printf("\nThe sparse preset's bad pixels: off by at most %.1f px, in blobs under %d px, its "
+              "largest blob (mean disparity vs ground truth), D1 and density without that blob\n",
+              kNearThreshold, kSmallBlob);
+  for (const SceneResult& r : results) {
+    const BadPixels& b = r.sparse_bad;
+    const double share = b.bad > 0 ? 100.0 / b.bad : 0.0;
+    std::printf("%-24s | %5d bad | %3.0f%% near | %3.0f%% small | largest %5d px (%.1f vs %.1f) | "
+                "without it %.2f%% at %.1f%%\n",
+                r.name.c_str(), b.bad, share * b.near_threshold, share * b.in_small_blobs,
+                b.largest_blob, b.blob_disparity, b.blob_ground_truth,
+                100 * b.without_largest_blob.d1_rate, 100 * b.without_largest_blob.density);
+  }
   for (const ReachedLevels& level : kReached) {
     SCOPED_TRACE(level.family);
     const FamilyMedians m = familyMedians(results, level.family);
@@ -165,6 +235,11 @@ TEST(OutdoorQualityTest, PresetsAgainstSgbmOnKittiAndEth3d) {
                 m.dense_d1_or_missing / m.sgbm_d1_or_missing, kDenseTargetFactor, 100 * m.sparse_d1,
                 100 * m.sgbm_d1, m.sparse_d1 / m.sgbm_d1, kSparseTargetFactor, 100 * m.sparse_density,
                 100 * m.sgbm_density, m.sparse_density / m.sgbm_density, kSparseDensityFactor);
+    std::printf("median %-5s: sparse without each scene's largest bad blob %.2f%% vs SGBM %.2f%% "
+                "(x%.2f) at density %.1f%% (x%.2f)\n",
+                level.family, 100 * m.sparse_d1_without_largest_blob, 100 * m.sgbm_d1,
+                m.sparse_d1_without_largest_blob / m.sgbm_d1, 100 * m.sparse_density_without_largest_blob,
+                m.sparse_density_without_largest_blob / m.sgbm_density);
     // The anchor must work, or beating it proves nothing.
     EXPECT_GT(m.sgbm_density, 0.8);
     EXPECT_LT(m.sgbm_d1, 0.1);
