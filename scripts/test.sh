@@ -44,8 +44,8 @@ fi
 # net's cases say why, so their exit status is not needed here). The sanitizer net took 520 to
 # 1230 s here in recent runs (a 6- to 16-minute ASan build, then the steps; CI's machine has run
 # 1.5x slower, up to about 1850 s for it); the build, run_tests and the install check took about
-# 1800 s on CI in all, so a net that hits its 2900 s cap still leaves the whole run inside CI's
-# 90 minutes.
+# 1800 s on CI in all on its slowest day (the whole run, net included, took 1319 s at the last
+# landing), so a net that hits its 2900 s cap still leaves the whole run inside CI's 90 minutes.
 if [[ "${EMBEDDED_STEREO_NETS:-1}" != 0 ]]; then
   mkdir -p "$RESULTS/nets"
   EMBEDDED_STEREO_NET_RESULTS="$RESULTS/nets" timeout --kill-after=60 2900 \
