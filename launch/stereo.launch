@@ -36,6 +36,8 @@
   <arg name="left_camera_info_url" default=""/>
   <arg name="right_camera_info_url" default=""/>
   <arg name="retry_period" default="1.0"/>
+  <!-- files: the first pair waits until both views' subscribers held still this long (s). -->
+  <arg name="start_settle" default="1.0"/>
   <!-- calibrated (needs full calibrations), affine (affine_file), or none (rectified input). -->
   <arg name="rectify_mode" default="calibrated"/>
   <!-- rviz with config/stereo.rviz, fixed frame fixed_frame (the rig's base frame). -->
@@ -130,6 +132,7 @@
       <param name="left_camera_info_url" value="$(arg left_camera_info_url)"/>
       <param name="right_camera_info_url" value="$(arg right_camera_info_url)"/>
       <param name="retry_period" value="$(arg retry_period)"/>
+      <param name="start_settle" value="$(arg start_settle)"/>
     </node>
   </group>
 

@@ -27,19 +27,23 @@ TEST(StereoSourceFactory, MakesEachKind) {
   o.right_device = "/dev/video6";
   ASSERT_TRUE(make(o, &source).ok());
   EXPECT_EQ(source->describe(), "v4l2 /dev/video4 + /dev/video6");
+  EXPECT_FALSE(source->recorded()) << "a live camera never waits for the pipeline";
   o.source = "side_by_side";
   o.device = "/dev/video2";
   ASSERT_TRUE(make(o, &source).ok());
   EXPECT_EQ(source->describe(), "side_by_side /dev/video2");
+  EXPECT_FALSE(source->recorded());
   o.source = "files";
   o.left_pattern = "/data/l*.png";
   o.right_pattern = "/data/r*.png";
   ASSERT_TRUE(make(o, &source).ok());
   EXPECT_EQ(source->describe(), "files /data/l*.png + /data/r*.png");
+  EXPECT_TRUE(source->recorded()) << "a recording's first pair waits for the pipeline";
   o.left_pattern = o.right_pattern = "";
   o.video = "/data/sbs.avi";
   ASSERT_TRUE(make(o, &source).ok());
   EXPECT_NE(source->describe().find("/data/sbs.avi"), std::string::npos);
+  EXPECT_TRUE(source->recorded());
 }
 
 TEST(StereoSourceFactory, RefusesInvalidOptionsByName) {
@@ -97,6 +101,7 @@ TEST(StereoSourceFactory, FpgaGoesToTheFpgaSource) {
   ASSERT_TRUE(status.ok()) << status.message();
   ASSERT_NE(source, nullptr);
   EXPECT_EQ(source->describe(), "fpga model");
+  EXPECT_FALSE(source->recorded());
 }
 
 }  // namespace

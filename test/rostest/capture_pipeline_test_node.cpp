@@ -246,6 +246,38 @@ TEST_F(CapturePipeline, EveryPairThroughThePipelineWithTheCaptureStamp) {
   EXPECT_GT(rec_.left_stamps.size(), size_t(pairs_)) << "the sequence did not loop";
 }
 
+// loop off (a dataset replayed once): every pair reaches disparity and points2 exactly once,
+// the first one too. Only the outputs are subscribed, as `rosbag record` of them would, so the
+// capture starts when the lazily subscribing chain has connected back to it.
+TEST_F(CapturePipeline, EveryPairExactlyOnceWithLoopOff) {
+  if (!ros::NodeHandle("~").param("loop_off", false)) GTEST_SKIP() << "only with loop off (~loop_off)";
+  ros::NodeHandle nh(ns_);
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  std::vector<ros::Time> disparity, points;  // in arrival order
+  ros::Subscriber subs[] = {
+      nh.subscribe<stereo_msgs::DisparityImage>("disparity", 20, [&](const stereo_msgs::DisparityImageConstPtr& m) {
+        std::lock_guard<std::mutex> lock(rec_.mutex);
+        disparity.push_back(m->header.stamp);
+      }),
+      nh.subscribe<sensor_msgs::PointCloud2>("points2", 20, [&](const sensor_msgs::PointCloud2ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(rec_.mutex);
+        points.push_back(m->header.stamp);
+      })};
+  (void)subs;
+  const bool all = waitFor([&] { return int(disparity.size()) >= pairs_ && int(points.size()) >= pairs_; }, timeout_);
+  ros::WallDuration(3.0).sleep();  // anything more (a repeat) would come within a few periods
+  std::lock_guard<std::mutex> lock(rec_.mutex);
+  EXPECT_TRUE(all) << "within " << timeout_ << " s: " << disparity.size() << " disparity and " << points.size()
+                   << " points2 of " << pairs_ << " pairs";
+  EXPECT_EQ(int(disparity.size()), pairs_) << "disparity messages";
+  EXPECT_EQ(int(points.size()), pairs_) << "points2 messages";
+  const std::set<ros::Time> disparity_stamps(disparity.begin(), disparity.end());
+  const std::set<ros::Time> points_stamps(points.begin(), points.end());
+  EXPECT_EQ(int(disparity_stamps.size()), pairs_) << "distinct disparity stamps";
+  EXPECT_EQ(disparity_stamps, points_stamps) << "disparity and points2 of other pairs";
+}
+
 TEST_F(CapturePipeline, SetCameraInfoStoresTheCalibration) {
   if (!set_camera_info_) GTEST_SKIP() << "set_camera_info false for this source";
   ros::NodeHandle nh(ns_);

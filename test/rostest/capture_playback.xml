@@ -14,6 +14,7 @@
   <arg name="pairs" default="4"/>
   <arg name="check_pairs" default="5"/>
   <arg name="rate" default="2"/>
+  <arg name="loop" default="true"/>
   <arg name="dir" default="/tmp/$(anon embedded_stereo_capture)"/>
 
   <param name="$(arg test_name)_data" command="rosrun embedded_stereo capture_pipeline_test_node --prepare $(arg dir) $(arg pairs)"/>
@@ -31,7 +32,7 @@
     <arg name="right_pattern" value="$(arg right_pattern)"/>
     <arg name="video" value="$(arg video)"/>
     <arg name="rate" value="$(arg rate)"/>
-    <arg name="loop" value="true"/>
+    <arg name="loop" value="$(arg loop)"/>
     <arg name="left_camera_info_url" value="file://$(arg dir)/left.yaml"/>
     <arg name="right_camera_info_url" value="file://$(arg dir)/right.yaml"/>
     <arg name="rectify_mode" value="none"/>
@@ -40,8 +41,10 @@
   <!-- The cases of this mode only (set_camera_info: the case storing a calibration too). -->
   <arg if="$(arg set_camera_info)" name="cases"
        value="CapturePipeline.EveryPairThroughThePipelineWithTheCaptureStamp:CapturePipeline.SetCameraInfoStoresTheCalibration"/>
-  <arg unless="$(arg set_camera_info)" name="cases"
+  <arg if="$(eval not set_camera_info and loop)" name="cases"
        value="CapturePipeline.EveryPairThroughThePipelineWithTheCaptureStamp"/>
+  <arg if="$(eval not set_camera_info and not loop)" name="cases"
+       value="CapturePipeline.EveryPairExactlyOnceWithLoopOff"/>
   <test test-name="$(arg test_name)" pkg="embedded_stereo" type="capture_pipeline_test_node" time-limit="180"
         args="--gtest_filter=$(arg cases)">
     <param name="namespace" value="/stereo"/>
@@ -50,5 +53,6 @@
     <param name="pairs" value="$(arg pairs)"/>
     <param name="check_pairs" value="$(arg check_pairs)"/>
     <param name="set_camera_info" value="$(arg set_camera_info)"/>
+    <param name="loop_off" value="$(eval not loop)"/>
   </test>
 </launch>

@@ -27,6 +27,7 @@ class ImageSequenceSource : public StereoSource {
   std::string describe() const override;
   StereoSourceStatistics statistics() const override { return statistics_; }
   bool finished() const override { return finished_; }
+  bool recorded() const override { return true; }
 
   size_t pairCount() const { return left_paths_.size(); }
 

@@ -27,6 +27,7 @@ class SideBySideVideoSource : public StereoSource {
   std::string describe() const override { return "files (side-by-side video) " + options_.video; }
   StereoSourceStatistics statistics() const override { return statistics_; }
   bool finished() const override { return finished_; }
+  bool recorded() const override { return true; }
 
  private:
   Status openCapture();

@@ -51,6 +51,10 @@ class StereoSource {
   // True once a source with an end (files without loop) has delivered its last pair; grab()
   // then fails until the next open(). Live sources never finish.
   virtual bool finished() const { return false; }
+  // True for a recording (image files, a video), which plays at its own pace whenever it is
+  // read: the nodelet holds its first pair until the pipeline is connected. A live camera
+  // streams whether or not anyone is ready, and never waits.
+  virtual bool recorded() const { return false; }
 };
 
 }  // namespace embedded_stereo

@@ -5,7 +5,12 @@
 // services ROS camera_calibration calls). Capture runs in its own thread while anyone
 // subscribes to any of the four topics; a source that cannot be opened or stops delivering is
 // reported (throttled error, diagnostics ERROR) and retried every retry_period seconds.
+// A recording (image files, a video) plays its first pair only once the pipeline is
+// connected: every capture topic has subscribers and their number has not changed for
+// start_settle seconds (the lazily subscribing nodelets connect one after another, from the
+// outputs back), so with loop off every pair reaches the outputs. Live cameras never wait.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -49,6 +54,9 @@ class CaptureNodelet : public nodelet::Nodelet {
   void captureLoop();
   // Waits up to `seconds` or until stopped or woken by a (dis)connection.
   void pause(double seconds);
+  // A recording's start: true once both views have subscribers whose numbers held still for
+  // start_settle seconds; false if stopped or nobody wants the frames any more.
+  bool waitForPipeline();
   void fail(const std::string& reason);
   void publish(const StereoFrame& frame);
   // The camera_info of `camera` for frames of `size` (an uncalibrated one of the frame's size
@@ -105,6 +113,9 @@ void CaptureNodelet::onInit() {
   if (status && !(settings_.retry_period > 0)) {
     status = Status::Error("retry_period " + std::to_string(settings_.retry_period) + " must be > 0 (seconds)");
   }
+  if (status && !(settings_.start_settle >= 0 && settings_.start_settle <= 60)) {
+    status = Status::Error("start_settle " + std::to_string(settings_.start_settle) + " must be 0..60 (seconds)");
+  }
   diagnostics_.init(nh, private_nh, getName(), source_ ? source_->describe() : settings_.source.source,
                     settings_.source.rate);
   it_.reset(new image_transport::ImageTransport(nh));
@@ -145,6 +156,33 @@ void CaptureNodelet::pause(double seconds) {
   woken_ = false;
 }
 
+bool CaptureNodelet::waitForPipeline() {
+  using Clock = std::chrono::steady_clock;
+  const auto settle = std::chrono::duration<double>(settings_.start_settle);
+  uint32_t counts[2] = {0, 0};
+  Clock::time_point since = Clock::now();
+  bool logged = false;
+  while (!stopping_ && wanted()) {
+    const uint32_t now_counts[2] = {cameras_[0].publisher.getNumSubscribers(),
+                                    cameras_[1].publisher.getNumSubscribers()};
+    if (now_counts[0] != counts[0] || now_counts[1] != counts[1]) {
+      counts[0] = now_counts[0];
+      counts[1] = now_counts[1];
+      since = Clock::now();
+    } else if (counts[0] > 0 && counts[1] > 0 && Clock::now() - since >= settle) {
+      return true;
+    }
+    if (!logged) {
+      NODELET_INFO("capture: %s is a recording: its first pair waits until the pipeline is connected "
+                   "(both views subscribed, unchanged for start_settle %.1f s)",
+                   source_->describe().c_str(), settings_.start_settle);
+      logged = true;
+    }
+    pause(0.05);
+  }
+  return false;
+}
+
 void CaptureNodelet::fail(const std::string& reason) {
   NODELET_ERROR_THROTTLE(5.0, "capture: %s; retrying every %.1f s", reason.c_str(), settings_.retry_period);
   diagnostics_.setState(State::kError, reason);
@@ -168,6 +206,7 @@ void CaptureNodelet::captureLoop() {
     }
     if (!open) {
       diagnostics_.setState(State::kOpening);
+      if (source_->recorded() && !waitForPipeline()) continue;
       diagnostics_.openAttempt();
       const Status status = source_->open();
       if (!status) {

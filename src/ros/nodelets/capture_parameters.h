@@ -18,6 +18,9 @@ struct CaptureNodeletSettings {
   std::string left_camera_info_url, right_camera_info_url;    // "" = uncalibrated
   double retry_period = 1.0;  // seconds between attempts to open a failed source, > 0
   double grab_timeout = 0.0;  // seconds a grab may wait; 0 = max(1, 2 / rate)
+  // Recordings (files source): seconds the subscribers of both views must hold still before
+  // the first pair, 0..60.
+  double start_settle = 1.0;
 };
 
 // Reads the private parameters (defaults as in CaptureNodeletSettings and StereoSourceOptions).
@@ -49,6 +52,7 @@ inline CaptureNodeletSettings readCaptureSettings(const ros::NodeHandle& p) {
   p.param("right_camera_info_url", s.right_camera_info_url, s.right_camera_info_url);
   p.param("retry_period", s.retry_period, s.retry_period);
   p.param("grab_timeout", s.grab_timeout, s.grab_timeout);
+  p.param("start_settle", s.start_settle, s.start_settle);
   return s;
 }
 
