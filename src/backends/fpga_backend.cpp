@@ -77,6 +77,10 @@ BackendCapabilities FpgaBackend::capabilities() const {
   return c;
 }
 
+std::vector<std::string> FpgaBackend::settingNames() const {
+  return {"device", "fallback", "device_timeout"};
+}
+
 Status FpgaBackend::onInitialize(const BackendSettings& settings) {
   State& s = *state_;
   for (const auto& kv : settings) {
@@ -96,9 +100,6 @@ Status FpgaBackend::onInitialize(const BackendSettings& settings) {
         return Status::Error("device_timeout '" + kv.second + "': seconds, > 0 and <= 60");
       }
       s.device_timeout = t;
-    } else {
-      return Status::Error("backend 'fpga' has no setting '" + kv.first +
-                           "' (device, fallback, device_timeout)");
     }
   }
   if (s.fallback_name == "none") s.fallback.reset();

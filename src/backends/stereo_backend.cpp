@@ -4,6 +4,32 @@
 
 namespace embedded_stereo {
 
+std::string IgnoredSettings::describe(const std::string& backend_name) const {
+  if (names.empty()) return std::string();
+  std::string list;
+  for (const std::string& name : names) list += (list.empty() ? "'" : ", '") + name + "'";
+  std::string takes;
+  for (const std::string& name : taken) takes += (takes.empty() ? "" : ", ") + name;
+  return "backend '" + backend_name + "' takes no setting " + list + " (it takes " +
+         (takes.empty() ? std::string("none") : takes) + "): ignored";
+}
+
+Status StereoBackend::initialize(const BackendSettings& settings, IgnoredSettings* ignored) {
+  const std::vector<std::string> taken = settingNames();
+  BackendSettings known;
+  IgnoredSettings left_out;
+  left_out.taken = taken;
+  for (const auto& kv : settings) {
+    if (std::find(taken.begin(), taken.end(), kv.first) != taken.end()) {
+      known.insert(kv);
+    } else {
+      left_out.names.push_back(kv.first);
+    }
+  }
+  if (ignored) *ignored = left_out;
+  return onInitialize(known);
+}
+
 Status checkCapabilities(const MatcherOptions& o, const EvidenceRequest& request,
                          const BackendCapabilities& c) {
   const std::string who = "backend '" + c.name + "'";

@@ -166,14 +166,31 @@ TEST(FpgaFaults, FramesTheDeviceCannotTakeGoToTheFallbackWithoutAFault) {
   EXPECT_EQ(fpga->status().level, BackendStatus::kOk);
 }
 
+// A setting a backend does not take (a parameter file shared between backends) is left out and
+// reported for a warning; a setting it takes with a bad value is refused with the reason.
 TEST(FpgaFaults, SettingsAreCheckedByName) {
   FpgaBackend fpga;
-  EXPECT_NE(fpga.initialize({{"devise", "model"}}).message().find("no setting 'devise'"), std::string::npos);
+  IgnoredSettings ignored;
+  ASSERT_TRUE(fpga.initialize({{"devise", "model"}, {"device", "model"}}, &ignored).ok());
+  ASSERT_EQ(ignored.names, std::vector<std::string>{"devise"});
+  EXPECT_EQ(ignored.describe("fpga"),
+            "backend 'fpga' takes no setting 'devise' (it takes device, fallback, device_timeout): ignored");
   EXPECT_NE(fpga.initialize({{"fallback", "gpu"}}).message().find("use embedded_stereo/cpu or none"),
             std::string::npos);
   EXPECT_NE(fpga.initialize({{"device_timeout", "-1"}}).message().find("device_timeout"), std::string::npos);
+  EXPECT_FALSE(fpga.initialize({{"device", "tcp:board"}}).ok()) << "a bad device name is refused";
   CpuBackend cpu;
-  EXPECT_NE(cpu.initialize({{"device", "model"}}).message().find("takes no setting 'device'"), std::string::npos);
+  ASSERT_TRUE(cpu.initialize({{"device", "shm:stereo"}, {"fallback", "none"}}, &ignored).ok());
+  EXPECT_EQ(ignored.names, (std::vector<std::string>{"device", "fallback"}));
+  EXPECT_EQ(ignored.describe("cpu"), "backend 'cpu' takes no setting 'device', 'fallback' (it takes none): ignored");
+  ASSERT_TRUE(cpu.initialize({}, &ignored).ok());
+  EXPECT_TRUE(ignored.empty());
+  EXPECT_EQ(ignored.describe("cpu"), "");
+  // The CPU backend still matches after the ignored settings.
+  ASSERT_TRUE(cpu.configure(smallOptions()).ok());
+  MatchingEvidence evidence;
+  const cv::Mat image(40, 64, CV_8UC1, cv::Scalar(7));
+  EXPECT_TRUE(cpu.compute(image, image, &evidence).ok());
   MatcherOptions o;
   o.window_size = 13;
   EXPECT_NE(fpga.configure(o).message().find("supports windows 3..11"), std::string::npos);

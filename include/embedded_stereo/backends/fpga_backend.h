@@ -24,6 +24,8 @@ class FpgaBackend : public StereoBackend {
   // What the device computes: windows 3..11, up to 128 disparities in -128..255, prefilter
   // none or xsobel, 8-bit grey; subpixel and texture are computed on the host.
   BackendCapabilities capabilities() const override;
+  // device, fallback, device_timeout.
+  std::vector<std::string> settingNames() const override;
   Status compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
                  MatchingEvidence* evidence) override;
   // OK on the device, WARN on the fallback, ERROR with neither; fault counts, frames on

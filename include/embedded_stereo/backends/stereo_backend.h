@@ -44,6 +44,17 @@ struct BackendCapabilities {
 // backend's device, fallback and device_timeout. The CPU backend takes none.
 using BackendSettings = std::map<std::string, std::string>;
 
+// What initialize() made of the settings: the names it left out because the backend does not
+// take them (a parameter file shared between backends names settings of another backend),
+// and the names the backend does take, for the caller's warning.
+struct IgnoredSettings {
+  std::vector<std::string> names;  // settings left out, in name order
+  std::vector<std::string> taken;  // every setting this backend takes
+  bool empty() const { return names.empty(); }
+  // "backend 'cpu' takes no setting 'device' (it takes none): ignored", "" when none was left out.
+  std::string describe(const std::string& backend_name) const;
+};
+
 // A backend's health for diagnostics: level, a one-line summary and named values.
 struct BackendStatus {
   enum Level { kOk = 0, kWarn = 1, kError = 2 };
@@ -61,9 +72,13 @@ class StereoBackend {
 
   virtual BackendCapabilities capabilities() const = 0;
 
-  // Applies backend-specific settings (call once, before configure()); an unknown name or a
-  // bad value is an error naming it.
-  Status initialize(const BackendSettings& settings) { return onInitialize(settings); }
+  // The names of the settings this backend takes (none by default).
+  virtual std::vector<std::string> settingNames() const { return {}; }
+
+  // Applies backend-specific settings (call once, before configure()). A setting the backend
+  // does not take is left out and listed in `ignored` (when given) for the caller to warn
+  // about; a bad value of a setting it takes is an error naming it.
+  Status initialize(const BackendSettings& settings, IgnoredSettings* ignored = nullptr);
 
   // Validates the options (validate() plus the capabilities) and applies them; on error the
   // backend keeps its previous configuration.
@@ -81,12 +96,8 @@ class StereoBackend {
   virtual BackendStatus status() const { return BackendStatus(); }
 
  protected:
-  // Called by initialize(); the default takes no settings.
-  virtual Status onInitialize(const BackendSettings& settings) {
-    if (settings.empty()) return Status::Ok();
-    return Status::Error("backend '" + capabilities().name + "' takes no setting '" +
-                         settings.begin()->first + "'");
-  }
+  // Called by initialize() with the settings named by settingNames() only.
+  virtual Status onInitialize(const BackendSettings& /*settings*/) { return Status::Ok(); }
   // Called by configure() after validation against the capabilities.
   virtual Status onConfigure(const MatcherOptions& options, const EvidenceRequest& request) = 0;
 

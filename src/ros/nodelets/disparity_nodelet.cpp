@@ -141,7 +141,14 @@ void DisparityNodelet::loadBackend(const std::string& name) {
         settings[key] = "(not a string or number)";
       }
     }
-    const Status initialized = backend_->initialize(settings);
+    // A setting this backend does not take (a parameter file shared with the FPGA backend
+    // names `device` for the CPU backend) is a warning; a bad value of one it takes refuses.
+    IgnoredSettings ignored;
+    const Status initialized = backend_->initialize(settings, &ignored);
+    if (!ignored.empty()) {
+      NODELET_WARN_THROTTLE(10.0, "matching backend '%s': %s", name.c_str(),
+                            ignored.describe(backend_->capabilities().name).c_str());
+    }
     if (!initialized.ok()) {
       NODELET_ERROR("matching backend '%s' refused its settings: %s. No disparity will be published.",
                     name.c_str(), initialized.message().c_str());
