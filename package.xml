@@ -49,6 +49,13 @@
   <test_depend>rostest</test_depend>
   <test_depend>std_srvs</test_depend>
   <test_depend>gtest</test_depend>
+  <!-- the synthetic_verged rostest runs depth_image_proc's point_cloud_xyz on depth/image_rect -->
+  <test_depend>depth_image_proc</test_depend>
+  <!-- test/rviz/rviz_cloud_check.sh: rviz under Xvfb, screenshots with imagemagick's import -->
+  <test_depend>rviz</test_depend>
+  <test_depend>xvfb</test_depend>
+  <test_depend>imagemagick</test_depend>
+  <test_depend>x11-utils</test_depend>
   <!-- objdump: test/core/simd/kernel_isolation_test.cpp -->
   <test_depend>binutils</test_depend>
 

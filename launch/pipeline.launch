@@ -4,7 +4,7 @@
          -> rectify -> left|right/image_rect, left|right/image_rect_color
          -> disparity -> disparity_raw, matching
          -> confidence_filter -> disparity, confidence, statistics
-         -> point_cloud -> points2, depth
+         -> point_cloud -> points2, depth/image_rect + depth/camera_info
        stereo_rig: the rig's frames in tf2 (from the camera_infos' baseline)
      Parameters: `config` (flat YAML of matching and confidence parameters, as
      config/default.yaml and `stereo_match` with its config option) is loaded into the private namespaces of

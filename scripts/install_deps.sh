@@ -4,7 +4,6 @@
 # RTL core, the Aloe data in opencv-doc).
 # Packages already installed are skipped; nothing is done when all are there.
 #   scripts/install_deps.sh            # build, test and demo
-#   scripts/install_deps.sh --rviz     # also rviz, for playback.launch rviz:=true
 set -euo pipefail
 export PATH=/usr/bin:$PATH
 export DEBIAN_FRONTEND=noninteractive
@@ -30,10 +29,10 @@ PACKAGES=(
   verilator yosys
   # demo: the Aloe pair, plots, a virtual display for screenshots
   opencv-doc python3-matplotlib python3-numpy xvfb
+  # tests: depth_image_proc's point_cloud_xyz on our depth (synthetic_verged rostest); rviz
+  # under Xvfb with imagemagick's import and xwininfo (test/rviz/rviz_cloud_check.sh)
+  libdepth-image-proc-dev rviz imagemagick x11-utils
 )
-if [[ "${1:-}" == "--rviz" ]]; then
-  PACKAGES+=(rviz)
-fi
 
 missing=()
 for package in "${PACKAGES[@]}"; do

@@ -62,7 +62,7 @@ class OutputRecorder {
     left_info_sub_ = nh.subscribe("left/camera_info", 5, &OutputRecorder::onLeftInfo, this);
     right_info_sub_ = nh.subscribe("right/camera_info", 5, &OutputRecorder::onRightInfo, this);
     disparity_sub_ = nh.subscribe("disparity", 5, &OutputRecorder::onDisparity, this);
-    depth_sub_ = nh.subscribe("depth", 5, &OutputRecorder::onDepth, this);
+    depth_sub_ = nh.subscribe("depth/image_rect", 5, &OutputRecorder::onDepth, this);
     cloud_sub_ = nh.subscribe("points2", 5, &OutputRecorder::onCloud, this);
     statistics_sub_ = nh.subscribe("statistics", 5, &OutputRecorder::onStatistics, this);
   }

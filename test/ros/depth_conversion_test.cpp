@@ -97,5 +97,32 @@ TEST(DepthConversion, RejectsSizeMismatchWithCalibration) {
                    .ok());
 }
 
+// depth/camera_info is the rectified left camera: a raw calibration (distortion, rectifying
+// rotation, K of the raw camera) becomes K = P's 3x3, D = 0, R = I, with the depth's header.
+TEST(DepthConversion, DepthCameraInfoIsTheRectifiedLeftCamera) {
+  sensor_msgs::CameraInfo raw = test_fixtures::rectifiedInfo(640, 480, 510.0, 508.0, 318.0, 242.0, 0.0, "raw");
+  raw.D = {-0.28, 0.07, 0.001, -0.0002, 0.0};
+  raw.K = {530.0, 0, 322.0, 0, 529.0, 236.0, 0, 0, 1};
+  raw.R = {0.9998, 0.0175, 0, -0.0175, 0.9998, 0, 0, 0, 1};
+  raw.binning_x = 2;
+  std_msgs::Header header;
+  header.stamp.fromNSec(1234567890123ull);
+  header.frame_id = "left_camera_optical_frame";
+  sensor_msgs::CameraInfo info;
+  toDepthCameraInfo(raw, header, 640, 480, &info);
+  EXPECT_EQ(info.header.stamp, header.stamp);
+  EXPECT_EQ(info.header.frame_id, header.frame_id);
+  EXPECT_EQ(info.width, 640u);
+  EXPECT_EQ(info.height, 480u);
+  EXPECT_EQ(info.distortion_model, "plumb_bob");
+  EXPECT_EQ(info.D, std::vector<double>(5, 0.0));
+  const boost::array<double, 9> k = {510.0, 0, 318.0, 0, 508.0, 242.0, 0, 0, 1};
+  const boost::array<double, 9> identity = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  EXPECT_EQ(info.K, k);
+  EXPECT_EQ(info.R, identity);
+  EXPECT_EQ(info.P, raw.P);
+  EXPECT_EQ(info.binning_x, 2u);
+}
+
 }  // namespace
 }  // namespace embedded_stereo

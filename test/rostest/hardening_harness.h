@@ -44,7 +44,7 @@ class HardeningHarness {
     subs_.push_back(nh.subscribe<sensor_msgs::PointCloud2>(
         ns + "/points2", 4, [this](const sensor_msgs::PointCloud2::ConstPtr& m) { keep(m, &points_); }));
     subs_.push_back(nh.subscribe<sensor_msgs::Image>(
-        ns + "/depth", 10, [this](const sensor_msgs::Image::ConstPtr& m) { keep(m, &depth_); }));
+        ns + "/depth/image_rect", 10, [this](const sensor_msgs::Image::ConstPtr& m) { keep(m, &depth_); }));
     subs_.push_back(nh.subscribe<sensor_msgs::Image>(
         ns + "/left/image_rect", 10, [this](const sensor_msgs::Image::ConstPtr& m) { keep(m, &left_rect_); }));
     subs_.push_back(nh.subscribe<sensor_msgs::Image>(

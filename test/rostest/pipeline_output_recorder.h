@@ -1,5 +1,7 @@
-// Records what the pipeline publishes during a rostest: disparity, points2 and depth, keyed
-// by the frame index of their stamp in the synthetic sequence, with wall-clock arrival times.
+// Records what the pipeline publishes during a rostest: disparity, points2, depth/image_rect
+// and depth/camera_info (and, when asked, the cloud a depth_image_proc point_cloud_xyz nodelet
+// makes of the depth), keyed by the frame index of their stamp in the synthetic sequence,
+// with wall-clock arrival times.
 // Also waits until the pipeline is connected and starts a paused rosbag player.
 #pragma once
 
@@ -7,6 +9,7 @@
 #include <XmlRpcValue.h>
 #include <ros/network.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/SetBool.h>
@@ -33,7 +36,9 @@ struct TopicRecord {
 
 class PipelineOutputRecorder {
  public:
-  PipelineOutputRecorder(ros::NodeHandle& nh, const std::string& ns, const SyntheticSequence& seq)
+  // `depth_points_topic`: the topic of a depth_image_proc cloud to record too ("" = none).
+  PipelineOutputRecorder(ros::NodeHandle& nh, const std::string& ns, const SyntheticSequence& seq,
+                         const std::string& depth_points_topic = "")
       : seq_(seq), ns_(ns) {
     disparity_sub_ = nh.subscribe<stereo_msgs::DisparityImage>(
         ns + "/disparity", 50,
@@ -42,15 +47,23 @@ class PipelineOutputRecorder {
         ns + "/points2", 50,
         [this](const sensor_msgs::PointCloud2::ConstPtr& m) { add(m, &points); });
     depth_sub_ = nh.subscribe<sensor_msgs::Image>(
-        ns + "/depth", 50, [this](const sensor_msgs::Image::ConstPtr& m) { add(m, &depth); });
+        ns + "/depth/image_rect", 50, [this](const sensor_msgs::Image::ConstPtr& m) { add(m, &depth); });
+    depth_info_sub_ = nh.subscribe<sensor_msgs::CameraInfo>(
+        ns + "/depth/camera_info", 50,
+        [this](const sensor_msgs::CameraInfo::ConstPtr& m) { add(m, &depth_info); });
+    if (!depth_points_topic.empty()) {
+      depth_points_sub_ = nh.subscribe<sensor_msgs::PointCloud2>(
+          depth_points_topic, 50, [this](const sensor_msgs::PointCloud2::ConstPtr& m) { add(m, &depth_points); });
+    }
   }
 
   // True once every output has a publisher and the raw inputs have subscribers (the lazy
   // nodelets subscribe upstream only when someone listens downstream).
   bool pipelineConnected() const {
     if (disparity_sub_.getNumPublishers() == 0 || points_sub_.getNumPublishers() == 0 ||
-        depth_sub_.getNumPublishers() == 0)
+        depth_sub_.getNumPublishers() == 0 || depth_info_sub_.getNumPublishers() == 0)
       return false;
+    if (depth_points_sub_ && depth_points_sub_.getNumPublishers() == 0) return false;
     for (const char* topic : {"/left/image_raw", "/right/image_raw"})
       if (!hasSubscriber(ns_ + topic)) return false;
     return true;
@@ -74,7 +87,8 @@ class PipelineOutputRecorder {
     std::lock_guard<std::mutex> lock(mutex_);
     const int last = static_cast<int>(seq_.frames.size()) - 1;
     return disparity.by_frame.count(last) && points.by_frame.count(last) &&
-           depth.by_frame.count(last);
+           depth.by_frame.count(last) && depth_info.by_frame.count(last) &&
+           (!depth_points_sub_ || depth_points.by_frame.count(last));
   }
 
   // Snapshot access; call after stopping the spinner or under no concurrent callbacks.
@@ -83,11 +97,15 @@ class PipelineOutputRecorder {
     disparity_sub_.shutdown();
     points_sub_.shutdown();
     depth_sub_.shutdown();
+    depth_info_sub_.shutdown();
+    depth_points_sub_.shutdown();
   }
 
   TopicRecord<stereo_msgs::DisparityImage> disparity;
   TopicRecord<sensor_msgs::PointCloud2> points;
   TopicRecord<sensor_msgs::Image> depth;
+  TopicRecord<sensor_msgs::CameraInfo> depth_info;
+  TopicRecord<sensor_msgs::PointCloud2> depth_points;  // the depth_image_proc cloud, if asked
 
   // Whether a node answers on its XML-RPC API (as `rosnode ping` does): a crashed node stays
   // registered with the master, so being listed proves nothing.
@@ -143,7 +161,7 @@ class PipelineOutputRecorder {
   const SyntheticSequence seq_;
   const std::string ns_;
   std::mutex mutex_;
-  ros::Subscriber disparity_sub_, points_sub_, depth_sub_;
+  ros::Subscriber disparity_sub_, points_sub_, depth_sub_, depth_info_sub_, depth_points_sub_;
 };
 
 }  // namespace testing_support

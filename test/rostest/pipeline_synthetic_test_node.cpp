@@ -8,14 +8,19 @@
 // disparity_range (as given to the pipeline), player_service (rosbag's pause_playback; empty
 // if the player is not paused), bag (deleted at the end), required_nodes (names that must
 // still be alive at the end), the thresholds min_density, min_within_one_pixel,
-// min_received_fraction, min_rate_hz, and expected_cost / expected_aggregation (what the
-// disparity nodelet's dynamic_reconfigure server must hold, e.g. sad / sgm4).
+// min_received_fraction, min_rate_hz, expected_cost / expected_aggregation (what the
+// disparity nodelet's dynamic_reconfigure server must hold, e.g. sad / sgm4), and
+// depth_image_proc_points (the cloud Debian's depth_image_proc point_cloud_xyz makes of
+// depth/image_rect with its depth/camera_info; "" = not run).
 #include <dynamic_reconfigure/Config.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <ros/topic.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <utility>
@@ -34,7 +39,7 @@ const char* const kLeftFrame = "synthetic_left_optical";
 struct TestSetup {
   std::string scenario, ns, player_service, bag;
   std::vector<std::string> required_nodes;
-  std::string expected_cost, expected_aggregation;
+  std::string expected_cost, expected_aggregation, depth_image_proc_points;
   int window_size = 9, min_disparity = 0, disparity_range = 64;
   double min_density = 0.85, min_within_one = 0.9, min_received = 0.9, min_rate_hz = 4.0;
   SyntheticRig rig;
@@ -60,6 +65,7 @@ class PipelineSyntheticTest : public ::testing::Test {
     pnh.param("required_nodes", s.required_nodes, std::vector<std::string>());
     pnh.param<std::string>("expected_cost", s.expected_cost, "");
     pnh.param<std::string>("expected_aggregation", s.expected_aggregation, "");
+    pnh.param<std::string>("depth_image_proc_points", s.depth_image_proc_points, "");
     int lead = 8, rounds = 2, tail = 12;
     double rate = 10.0;
     pnh.param("lead_good", lead, lead);
@@ -79,7 +85,7 @@ class PipelineSyntheticTest : public ::testing::Test {
     s.mask = evaluationMask(s.truth, s.window_size, s.min_disparity,
                             s.min_disparity + s.disparity_range - 1);
 
-    recorder_ = new PipelineOutputRecorder(nh, s.ns, s.sequence);
+    recorder_ = new PipelineOutputRecorder(nh, s.ns, s.sequence, s.depth_image_proc_points);
     ros::AsyncSpinner spinner(2);
     spinner.start();
     const ros::WallTime connect_deadline = ros::WallTime::now() + ros::WallDuration(60.0);
@@ -199,6 +205,90 @@ TEST_F(PipelineSyntheticTest, DepthIsFocalLengthTimesBaselineOverDisparity) {
     if (HasFailure()) break;
   }
   EXPECT_GT(checked, 0) << "no depth with a matching disparity frame";
+}
+
+// depth/camera_info comes with every depth image: same stamp and frame, the depth's size, the
+// rectified left camera (no distortion, R = I, K = P's 3x3 and P = the disparity's left P).
+TEST_F(PipelineSyntheticTest, DepthHasItsCameraInfoBesideIt) {
+  int checked = 0;
+  for (const auto& kv : recorder_->depth.by_frame) {
+    SCOPED_TRACE("frame " + std::to_string(kv.first));
+    const auto info = recorder_->depth_info.by_frame.find(kv.first);
+    ASSERT_NE(info, recorder_->depth_info.by_frame.end()) << "no depth/camera_info with the depth's stamp";
+    const sensor_msgs::CameraInfo& i = *info->second;
+    const sensor_msgs::Image& depth = *kv.second;
+    EXPECT_EQ(i.header.frame_id, depth.header.frame_id);
+    EXPECT_EQ(i.width, depth.width);
+    EXPECT_EQ(i.height, depth.height);
+    EXPECT_EQ(i.D, std::vector<double>(5, 0.0));
+    for (int k = 0; k < 9; ++k) EXPECT_EQ(i.R[k], k % 4 == 0 ? 1.0 : 0.0) << "R[" << k << "]";
+    for (int row = 0; row < 3; ++row) {
+      for (int col = 0; col < 3; ++col) EXPECT_EQ(i.K[3 * row + col], i.P[4 * row + col]);
+    }
+    const auto disparity = recorder_->disparity.by_frame.find(kv.first);
+    if (disparity != recorder_->disparity.by_frame.end()) {
+      EXPECT_FLOAT_EQ(i.P[0], disparity->second->f) << "P[0] is the focal length of the disparity";
+    }
+    ++checked;
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(checked, 0) << "no depth received";
+  EXPECT_EQ(recorder_->depth_info.unknown_stamps, 0);
+}
+
+// The byte offset of a float32 field of a cloud, -1 if it has none.
+int fieldOffset(const sensor_msgs::PointCloud2& cloud, const std::string& name) {
+  for (const auto& field : cloud.fields) {
+    if (field.name == name && field.datatype == sensor_msgs::PointField::FLOAT32) return int(field.offset);
+  }
+  return -1;
+}
+
+// Debian's depth_image_proc point_cloud_xyz, the standard consumer of REP 118 depth, run on
+// depth/image_rect with no remap of its camera_info: its cloud equals points2 point by point.
+TEST_F(PipelineSyntheticTest, DepthImageProcCloudEqualsPoints2) {
+  const TestSetup& s = *setup_;
+  if (s.depth_image_proc_points.empty()) GTEST_SKIP() << "~depth_image_proc_points not set: not run";
+  int clouds = 0;
+  long compared = 0;
+  double max_error = 0.0;
+  for (const auto& kv : recorder_->depth_points.by_frame) {
+    const auto points = recorder_->points.by_frame.find(kv.first);
+    if (points == recorder_->points.by_frame.end()) continue;
+    SCOPED_TRACE("frame " + std::to_string(kv.first));
+    const sensor_msgs::PointCloud2& theirs = *kv.second;
+    const sensor_msgs::PointCloud2& ours = *points->second;
+    ASSERT_EQ(theirs.width, ours.width);
+    ASSERT_EQ(theirs.height, ours.height);
+    const long n = long(ours.width) * ours.height;
+    const int their_x = fieldOffset(theirs, "x"), our_x = fieldOffset(ours, "x");
+    ASSERT_GE(their_x, 0);
+    ASSERT_GE(our_x, 0);
+    ASSERT_EQ(fieldOffset(theirs, "z") - their_x, 8) << "x, y, z as consecutive floats";
+    ASSERT_EQ(fieldOffset(ours, "z") - our_x, 8);
+    long mismatched_validity = 0;
+    for (long p = 0; p < n; ++p) {
+      float a[3], b[3];
+      std::memcpy(a, &theirs.data[size_t(p) * theirs.point_step + their_x], sizeof(a));
+      std::memcpy(b, &ours.data[size_t(p) * ours.point_step + our_x], sizeof(b));
+      const bool valid_a = std::isfinite(a[2]), valid_b = std::isfinite(b[2]);
+      if (valid_a != valid_b) {
+        ++mismatched_validity;
+        continue;
+      }
+      if (!valid_a) continue;
+      for (int c = 0; c < 3; ++c) max_error = std::max(max_error, double(std::fabs(a[c] - b[c])));
+      ++compared;
+    }
+    EXPECT_EQ(mismatched_validity, 0) << "points valid in one cloud only";
+    ++clouds;
+  }
+  ASSERT_GT(clouds, 0) << "no depth_image_proc cloud with a points2 of the same frame on "
+                       << s.depth_image_proc_points;
+  EXPECT_GT(compared, 1000);
+  EXPECT_LT(max_error, 1e-5) << "metres, largest |x, y, z difference|";
+  std::printf("[%s] depth_image_proc point_cloud_xyz: %d clouds, %ld points, largest difference %.2e m\n",
+              s.scenario.c_str(), clouds, compared, max_error);
 }
 
 TEST_F(PipelineSyntheticTest, OutputKeepsUpWithTheInputRate) {

@@ -82,7 +82,7 @@ TEST(Soak, ThousandsOfFramesKeepMemoryFlatAndNoFrameStuck) {
   ros::Subscriber subs[] = {
       nh.subscribe<stereo_msgs::DisparityImage>(ns + "/disparity", 100,
           [&](const stereo_msgs::DisparityImage::ConstPtr& m) { on_disparity(m->header.stamp); }),
-      nh.subscribe<sensor_msgs::Image>(ns + "/depth", 100,
+      nh.subscribe<sensor_msgs::Image>(ns + "/depth/image_rect", 100,
           [&](const sensor_msgs::Image::ConstPtr& m) { on_depth(m->header.stamp); }),
       nh.subscribe<sensor_msgs::PointCloud2>(ns + "/points2", 100,
           [&](const sensor_msgs::PointCloud2::ConstPtr& m) { on_points(m->header.stamp); })};

@@ -21,6 +21,12 @@
   <!-- The matching cost and its aggregation ("" = the config's: SAD over the window). -->
   <arg name="cost" default=""/>
   <arg name="aggregation" default=""/>
+  <!-- The FPGA backend's device setting ("" = none), given to whatever backend runs. -->
+  <arg name="device" default=""/>
+  <!-- Also run Debian's depth_image_proc point_cloud_xyz on depth/image_rect (in the depth/
+       namespace: no remap, it finds depth/camera_info beside the image) and compare its
+       cloud with points2. -->
+  <arg name="depth_image_proc" default="false"/>
   <arg name="namespace" default="stereo"/>
   <arg name="manager" default="stereo_nodelet_manager"/>
   <arg name="rate_hz" default="10"/>
@@ -46,7 +52,11 @@
     <arg name="disparity_range" value="$(arg disparity_range)"/>
     <arg name="cost" value="$(arg cost)"/>
     <arg name="aggregation" value="$(arg aggregation)"/>
+    <arg name="device" value="$(arg device)"/>
   </include>
+
+  <node if="$(arg depth_image_proc)" ns="$(arg namespace)/depth" pkg="nodelet" type="nodelet"
+        name="point_cloud_xyz" args="standalone depth_image_proc/point_cloud_xyz"/>
 
   <test test-name="$(arg test_name)" pkg="embedded_stereo" type="pipeline_synthetic_test_node"
         time-limit="120">
@@ -65,6 +75,7 @@
          config/default.yaml's value (SAD over the window) where it is "". -->
     <param name="expected_cost" value="$(eval arg('cost') or 'sad')"/>
     <param name="expected_aggregation" value="$(eval arg('aggregation') or 'window')"/>
+    <param if="$(arg depth_image_proc)" name="depth_image_proc_points" value="/$(arg namespace)/depth/points"/>
     <!-- Thresholds: disparity density and accuracy on the evaluation mask (the scene is
          noise-free: about 0.998 and 0.9999 are measured), frames received (of the good ones
          sent) and the lowest acceptable output rate (7.5 Hz expected: 30 of 40 frames at

@@ -4,6 +4,7 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <std_msgs/Header.h>
 
@@ -28,5 +29,13 @@ const char* toString(DepthEncoding encoding);
 Status toDepthImage(const cv::Mat& geometric_disparity, const StereoGeometry& geometry,
                     DepthEncoding encoding, const std_msgs::Header& header,
                     sensor_msgs::Image* depth);
+
+// The camera_info published beside the depth image (depth/camera_info, as openni2 and
+// depth_image_proc lay it out): the rectified left camera of `left_info` (the one the
+// disparity was computed with). K is the left projection P's 3x3 part, no distortion
+// (plumb_bob, D zero), R identity, P and the binning and ROI as in `left_info`; the header is
+// the depth image's (same stamp and frame) and the size that of the depth image.
+void toDepthCameraInfo(const sensor_msgs::CameraInfo& left_info, const std_msgs::Header& header,
+                       uint32_t width, uint32_t height, sensor_msgs::CameraInfo* depth_info);
 
 }  // namespace embedded_stereo

@@ -63,4 +63,20 @@ Status toDepthImage(const cv::Mat& geometric_disparity, const StereoGeometry& ge
   return Status::Ok();
 }
 
+void toDepthCameraInfo(const sensor_msgs::CameraInfo& left_info, const std_msgs::Header& header,
+                       uint32_t width, uint32_t height, sensor_msgs::CameraInfo* depth_info) {
+  *depth_info = left_info;
+  depth_info->header = header;
+  depth_info->width = width;
+  depth_info->height = height;
+  depth_info->distortion_model = "plumb_bob";
+  depth_info->D.assign(5, 0.0);
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) {
+      depth_info->K[3 * row + col] = left_info.P[4 * row + col];
+      depth_info->R[3 * row + col] = row == col ? 1.0 : 0.0;
+    }
+  }
+}
+
 }  // namespace embedded_stereo

@@ -1,5 +1,8 @@
 // embedded_stereo/point_cloud: disparity + left/image_rect_color + left|right/camera_info ->
-// points2 (organized PointCloud2 x, y, z, rgb) and depth (REP 118). With `target_frame`,
+// points2 (organized PointCloud2 x, y, z, rgb) and depth/image_rect (REP 118) with
+// depth/camera_info (the rectified left camera), through an image_transport camera publisher
+// as openni2 and depth_image_proc lay out depth, so their consumers find the camera_info
+// beside the image. With `target_frame`,
 // points2 is transformed into that frame by tf2 (depth stays in the camera frame, as REP 118
 // says); a cloud whose transform is not there yet waits at most `transform_timeout` seconds
 // in a short queue served by a timer, so the callback never blocks on tf.
@@ -60,7 +63,8 @@ class PointCloudNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<CameraInfo> left_info_sub_, right_info_sub_;
   InputSync<DisparityImage, Image, CameraInfo, CameraInfo> sync_;
   std::mutex connect_mutex_;
-  ros::Publisher points_pub_, depth_pub_;
+  ros::Publisher points_pub_;
+  image_transport::CameraPublisher depth_pub_;
   DepthEncoding depth_encoding_ = DepthEncoding::kMetres32F;
   int64_t max_image_pixels_ = kDefaultMaxImagePixels;
   NodeletDiagnostics diagnostics_;
@@ -123,7 +127,9 @@ void PointCloudNodelet::onInit() {
   ros::SubscriberStatusCallback connect_cb = boost::bind(&PointCloudNodelet::connectCb, this);
   std::lock_guard<std::mutex> lock(connect_mutex_);
   points_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points2", 1, connect_cb, connect_cb);
-  depth_pub_ = nh.advertise<Image>("depth", 1, connect_cb, connect_cb);
+  image_transport::SubscriberStatusCallback image_connect_cb = boost::bind(&PointCloudNodelet::connectCb, this);
+  depth_pub_ = it_->advertiseCamera("depth/image_rect", 1, image_connect_cb, image_connect_cb, connect_cb,
+                                    connect_cb);
 }
 
 void PointCloudNodelet::connectCb() {
@@ -173,12 +179,14 @@ void PointCloudNodelet::inputCb(const DisparityImageConstPtr& disparity, const I
   const bool want_depth = depth_pub_.getNumSubscribers() > 0;
   auto points = boost::make_shared<sensor_msgs::PointCloud2>();
   auto depth = boost::make_shared<Image>();
+  auto depth_info = boost::make_shared<CameraInfo>();
   if (status && want_points) {
     status = toPointCloud(disparity_view, colour_view, colour_encoding, geometry, disparity->header,
                           points.get());
   }
   if (status && want_depth) {
     status = toDepthImage(disparity_view, geometry, depth_encoding_, disparity->header, depth.get());
+    toDepthCameraInfo(*left_info, disparity->header, depth->width, depth->height, depth_info.get());
   }
   if (!status) {
     reject(status.message());
@@ -186,7 +194,7 @@ void PointCloudNodelet::inputCb(const DisparityImageConstPtr& disparity, const I
   }
   diagnostics_.computeTime(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  if (want_depth) depth_pub_.publish(depth);
+  if (want_depth) depth_pub_.publish(depth, depth_info);
   if (want_points && !target_frame_.empty() && target_frame_ != points->header.frame_id) {
     std::string ignored;
     if (publishTransformed(points, &ignored)) {
