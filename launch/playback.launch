@@ -15,10 +15,12 @@
   <arg name="delay" default="1.0"/>
   <!-- Start paused (resume with the /player/pause_playback service or the space key). -->
   <arg name="pause" default="false"/>
-  <!-- rviz with config/stereo.rviz (points2 and the images); fixed frame = the left camera's
-       frame_id in the bag (make_stereo_bag's default: stereo_left_optical). -->
+  <!-- rviz with config/stereo.rviz (points2 and the images), fixed frame fixed_frame: default
+       the rig's body frame (rig_frame, published by the stereo_rig nodelet whatever frame_ids the
+       bag's camera_infos carry); any frame of the tf tree works, the 3D view follows the rig
+       frame stereo_rig. -->
   <arg name="rviz" default="false"/>
-  <arg name="fixed_frame" default="stereo_left_optical"/>
+  <arg name="fixed_frame" default="stereo_rig"/>
 
   <!-- pipeline.launch arguments, passed through unchanged. -->
   <arg name="start_manager" default="true"/>

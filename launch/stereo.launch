@@ -40,7 +40,9 @@
   <arg name="start_settle" default="1.0"/>
   <!-- calibrated (needs full calibrations), affine (affine_file), or none (rectified input). -->
   <arg name="rectify_mode" default="calibrated"/>
-  <!-- rviz with config/stereo.rviz, fixed frame fixed_frame (the rig's base frame). -->
+  <!-- rviz with config/stereo.rviz, fixed frame fixed_frame (default the rig's body frame; any
+       frame of the tf tree, e.g. base_link with rig_parent_frame:=base_link: the 3D view follows
+       the rig frame stereo_rig whatever the fixed frame). -->
   <arg name="rviz" default="false"/>
   <arg name="fixed_frame" default="stereo_rig"/>
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds, runs every gtest and rostest of embedded_stereo
-# (catkin_make run_tests: the hardening and soak rostests among them), then the nets that need
+# (catkin_make run_tests: the hardening and soak rostests among them), the rviz screenshot
+# check (test/rviz/rviz_cloud_check.sh), then the nets that need
 # builds of their own: scripts/sanitize.sh (ASan + UBSan build of the core tests, the fuzz run
 # of the tools' readers and the hardening rostest) and scripts/install_check.sh (the demo and
 # a rostest from the install space). Counts the test cases in the result XMLs, prints each
@@ -38,6 +39,16 @@ run_status=$?
 set -e
 if [[ $run_status -ne 0 ]]; then
   echo "test.sh: catkin_make run_tests exited with $run_status"
+fi
+
+# rviz under Xvfb: does the 3D view of stereo.launch / playback.launch rviz:=true show the
+# cloud? (test/rviz/rviz_cloud_check.sh: four cases, about 50 s; its own time limit 300 s.)
+mkdir -p "$RESULTS/rviz"
+( set +u; source "$WS/devel/setup.bash"; set -u
+  timeout --kill-after=30 360 bash "$REPO/test/rviz/rviz_cloud_check.sh" "$RESULTS/rviz" </dev/null ) \
+  || echo "test.sh: test/rviz/rviz_cloud_check.sh failed"
+if [[ ! -f "$RESULTS/rviz/rviz.xml" ]]; then
+  echo "<?xml version=\"1.0\"?><testsuite name=\"rviz\" tests=\"1\" failures=\"1\"><testcase classname=\"rviz_cloud_check\" name=\"ran\"><failure message=\"no result file: the check did not finish\"/></testcase></testsuite>" > "$RESULTS/rviz/rviz.xml"
 fi
 
 # The nets with builds of their own; each writes its JUnit file into $RESULTS/nets (a failing
