@@ -80,9 +80,12 @@ endif()
 # ---- tools: command-line programs over the same core ----------------------------------------
 # Every src/tools/<name>_main.cpp becomes the executable <name>.
 file(GLOB TOOL_MAINS ${PROJECT_SOURCE_DIR}/src/tools/*_main.cpp)
-file(GLOB TOOL_LIB_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/common/*.cpp)
+# Their code, in folders by what it is (evaluation/, bag/, calibration/, cli/); headers only
+# the tools use sit beside their sources and are included as "<folder>/<name>.h".
+file(GLOB TOOL_LIB_SOURCES ${PROJECT_SOURCE_DIR}/src/tools/*/*.cpp)
 if(TOOL_LIB_SOURCES)
   add_library(embedded_stereo_tools ${TOOL_LIB_SOURCES})
+  target_include_directories(embedded_stereo_tools PRIVATE ${PROJECT_SOURCE_DIR}/src/tools)
   target_link_libraries(embedded_stereo_tools embedded_stereo_ros ${catkin_LIBRARIES})
   add_dependencies(embedded_stereo_tools ${PROJECT_NAME}_generate_messages_cpp)
   set(TOOLS_LIB embedded_stereo_tools)

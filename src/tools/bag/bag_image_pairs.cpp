@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/bag_image_pairs.h"
+#include "bag/bag_image_pairs.h"
 
 #include <algorithm>
 #include <map>

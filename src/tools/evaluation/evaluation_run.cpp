@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/evaluation_run.h"
+#include "evaluation/evaluation_run.h"
 
 #include <chrono>
 

@@ -10,9 +10,9 @@
 
 #include "embedded_stereo/core/evaluation/difficulty_regions.h"
 #include "embedded_stereo/core/evaluation/evaluation_scene.h"
-#include "embedded_stereo/tools/evaluation_html.h"
-#include "embedded_stereo/tools/evaluation_run.h"
-#include "embedded_stereo/tools/evaluation_tables.h"
+#include "evaluation/evaluation_html.h"
+#include "evaluation/evaluation_run.h"
+#include "evaluation/evaluation_tables.h"
 
 namespace embedded_stereo {
 namespace tools {

@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/evaluation_tables.h"
+#include "evaluation/evaluation_tables.h"
 
 #include <fstream>
 #include <iomanip>

@@ -10,7 +10,7 @@
 
 #include "embedded_stereo/core/rectification/affine_correction.h"
 #include "embedded_stereo/core/rectification/affine_estimation.h"
-#include "embedded_stereo/tools/bag_image_pairs.h"
+#include "bag/bag_image_pairs.h"
 #include "embedded_stereo/tools/disparity_file.h"
 #include "embedded_stereo/tools/stereo_match.h"
 #include "embedded_stereo/tools/stereo_options.h"

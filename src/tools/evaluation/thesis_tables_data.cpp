@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/thesis_tables_data.h"
+#include "evaluation/thesis_tables_data.h"
 
 namespace embedded_stereo {
 namespace tools {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "embedded_stereo/core/evaluation/thesis_error_totals.h"
-#include "embedded_stereo/tools/scene_evaluation.h"
+#include "evaluation/scene_evaluation.h"
 
 namespace embedded_stereo {
 namespace tools {

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "embedded_stereo/tools/disparity_file.h"
-#include "embedded_stereo/tools/evaluation_html.h"
-#include "embedded_stereo/tools/recorded_disparity.h"
-#include "embedded_stereo/tools/scene_evaluation.h"
+#include "evaluation/evaluation_html.h"
+#include "bag/recorded_disparity.h"
+#include "evaluation/scene_evaluation.h"
 #include "embedded_stereo/tools/stereo_match.h"
-#include "embedded_stereo/tools/thesis_reproduction.h"
+#include "evaluation/thesis_reproduction.h"
 
 namespace embedded_stereo {
 namespace tools {

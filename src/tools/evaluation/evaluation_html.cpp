@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/evaluation_html.h"
+#include "evaluation/evaluation_html.h"
 
 #include <sys/stat.h>
 

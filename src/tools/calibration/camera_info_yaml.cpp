@@ -9,7 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "embedded_stereo/tools/text_file.h"
-#include "embedded_stereo/tools/yaml_document.h"
+#include "cli/yaml_document.h"
 
 namespace embedded_stereo {
 namespace tools {

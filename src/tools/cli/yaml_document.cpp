@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/yaml_document.h"
+#include "cli/yaml_document.h"
 
 #include <sstream>
 #include <vector>

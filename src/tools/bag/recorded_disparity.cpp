@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/recorded_disparity.h"
+#include "bag/recorded_disparity.h"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/thesis_reproduction.h"
+#include "evaluation/thesis_reproduction.h"
 
 #include <cmath>
 #include <fstream>
@@ -7,7 +7,7 @@
 
 #include "embedded_stereo/core/confidence/confidence_methods.h"
 #include "embedded_stereo/core/evaluation/difficulty_regions.h"
-#include "embedded_stereo/tools/thesis_tables_data.h"
+#include "evaluation/thesis_tables_data.h"
 
 namespace embedded_stereo {
 namespace tools {

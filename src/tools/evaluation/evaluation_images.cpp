@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/evaluation_images.h"
+#include "evaluation/evaluation_images.h"
 
 #include <cmath>
 #include <fstream>

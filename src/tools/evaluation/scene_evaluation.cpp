@@ -1,4 +1,4 @@
-#include "embedded_stereo/tools/scene_evaluation.h"
+#include "evaluation/scene_evaluation.h"
 
 #include <sys/stat.h>
 
@@ -10,7 +10,7 @@
 #include "embedded_stereo/core/confidence/confidence_methods.h"
 #include "embedded_stereo/core/evaluation/confidence_scores.h"
 #include "embedded_stereo/core/evaluation/evaluation_input.h"
-#include "embedded_stereo/tools/evaluation_images.h"
+#include "evaluation/evaluation_images.h"
 
 namespace embedded_stereo {
 namespace tools {
