@@ -1,7 +1,8 @@
 // estimate_affine end to end through runEstimateAffine(): a misaligned Aloe pair (half size,
 // written to a temporary folder) gives back the correction in a YAML that readAffineCorrection
-// reads, with the report as comments; a yawed camera exits 3 with the file written; bad
-// arguments exit 2, bad input 1.
+// reads, with the report as comments; a yawed camera exits 3 with the file written; a
+// low-texture Middlebury scene only rolled and shifted exits 0 (issue 18); bad arguments exit 2,
+// bad input 1.
 #include "embedded_stereo/tools/estimate_affine.h"
 
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../core/rectification/affine_test_scenes.h"
 #include "../support/test_data.h"
 #include "embedded_stereo/core/rectification/affine_correction.h"
 #include "embedded_stereo/tools/camera_info_yaml.h"
@@ -176,6 +178,41 @@ TEST_F(EstimateAffineTest, AYawedCameraExits3AndStillWritesTheFile) {
   EXPECT_NE(readText(output).find("# diagnosis: affine correction is NOT sufficient"), std::string::npos);
 }
 
+// Issue 18: a Middlebury scene with large textureless areas (cones, its right two thirds
+// blurred flat), the right view only rolled by -1 degree and shifted 4 px: the estimate is
+// called sufficient (exit 0), and the report says what it measured against what.
+TEST_F(EstimateAffineTest, ALowTextureSceneOnlyRolledAndShiftedExits0) {
+  testing_support::GroundTruthScene cones;
+  if (!testing_support::loadMiddleburyScene("cones", &cones)) {
+    GTEST_SKIP() << "../shared/data/middlebury/cones is absent";
+  }
+  const affine_test::RectifiedPair flat = affine_test::flattenedPair(cones);
+  AffineCorrection misalignment;
+  misalignment.roll_degrees = -1.0;
+  misalignment.ty = 4.0;
+  const std::string left = folder_.file("flat_left.png"), right = folder_.file("flat_right.png");
+  ASSERT_TRUE(cv::imwrite(left, flat.left));
+  ASSERT_TRUE(cv::imwrite(right, affine_test::misalignedRight(flat.right, misalignment)));
+  const std::string output = folder_.file("flat.yaml");
+  const ToolRun run = estimateAffine({"--left", left, "--right", right, "--output", output});
+  EXPECT_EQ(run.exit_code, kExitOk) << run.err << run.out;
+  for (const char* expected : {"diagnosis: affine correction is sufficient", "0.40 px and 5.0 standard errors",
+                               "pitch (y^2)", "yaw (x*y)", "standard error"}) {
+    EXPECT_NE(run.out.find(expected), std::string::npos) << expected << " in\n" << run.out;
+  }
+  AffineCorrection c;
+  ASSERT_TRUE(readAffineCorrection(output, &c).ok());
+  EXPECT_NEAR(c.roll_degrees, -1.0, 0.1);
+  EXPECT_NEAR(c.ty, 4.0, 0.2);
+  // Stricter limits than the defaults are the user's to set: a tiny threshold and
+  // significance call it insufficient (exit 3), the file written all the same.
+  const ToolRun strict = estimateAffine({"--left", left, "--right", right, "--output", output,
+                                         "--insufficiency-threshold", "0.01", "--insufficiency-significance",
+                                         "0.1"});
+  EXPECT_EQ(strict.exit_code, kExitAffineInsufficient) << strict.err << strict.out;
+  EXPECT_NE(strict.err.find("0.01 px and 0.1 standard errors"), std::string::npos) << strict.err;
+}
+
 TEST_F(EstimateAffineTest, BadArgumentsExit2AndBadInputExits1) {
   const std::string output = folder_.file("out.yaml");
   const std::vector<std::vector<std::string>> bad_arguments = {
@@ -185,6 +222,7 @@ TEST_F(EstimateAffineTest, BadArgumentsExit2AndBadInputExits1) {
       {"--left", left_, "--right", right_, "--output", output, "--features", "sift"},
       {"--left", left_, "--right", right_, "--output", output, "--max-features", "many"},
       {"--left", left_, "--right", right_, "--output", output, "--bogus"},
+      {"--left", left_, "--right", right_, "--output", output, "--insufficiency-significance", "many"},
       {"--left", left_, "--right", right_, "--left", left_, "--right", right_, "--output", output,
        "--reference-disparity", gt_pfm_},                                                 // 1 for 2 pairs
       {"--left", left_, "--right", right_, "--output"},
@@ -210,6 +248,8 @@ TEST_F(EstimateAffineTest, BadArgumentsExit2AndBadInputExits1) {
       {{"--left", small_left, "--right", right_, "--output", output}, "left is"},
       {{"--left", flat, "--right", flat, "--output", output}, "plausible matches"},
       {{"--left", left_, "--right", right_, "--output", output, "--max-features", "3"}, "max_features"},
+      {{"--left", left_, "--right", right_, "--output", output, "--insufficiency-significance", "0"},
+       "insufficiency_significance"},
       {{"--left", left_, "--right", right_, "--output", folder_.file("no/such/dir.yaml")}, "dir.yaml"},
   };
   for (const auto& k : bad_input) {

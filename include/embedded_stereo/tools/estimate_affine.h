@@ -11,7 +11,8 @@ namespace embedded_stereo {
 namespace tools {
 
 // Exit status when the estimate was made and written but an affine correction is not enough
-// for the rig (position-dependent vertical residual: pitch, yaw, lens differences); besides
+// for the rig (a position-dependent vertical residual, pitch, yaw or lens differences, beyond
+// both its own standard error and a size that matters: AffineEstimate::sufficient); besides
 // kExitOk, kExitFailure and kExitBadUsage of stereo_match.h.
 constexpr int kExitAffineInsufficient = 3;
 

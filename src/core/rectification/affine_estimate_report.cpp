@@ -29,8 +29,17 @@ std::string affineEstimateReport(const AffineEstimate& e) {
   } else {
     text += "tx: 0, not estimated (rows cannot determine it; give a reference disparity)\n";
   }
-  text += format("position dependence: %.3f px (spread of the residual surface over the image)\n",
-                 e.position_dependence);
+  text += format("residual surface after the fit: %.0f matches in %.0f of 64 cells, %.3f px RMS about it",
+                 e.surface_points, e.surface_cells, e.surface_sigma);
+  text += format(", spread %.3f px over the image\n", e.position_dependence);
+  // One line per term: what was measured (its swing across the image) against what (its own
+  // standard error, and whether it counts against the options' limits).
+  for (const ResidualSurfaceTerm& t : e.position_terms) {
+    text += "  " + t.name + std::string(t.name.size() < 12 ? 12 - t.name.size() : 0, ' ');
+    text += format(" swing %.3f px, standard error %.3f px: %.1f standard errors", t.swing, t.standard_error,
+                   t.significance);
+    text += t.counts ? " -> counts\n" : "\n";
+  }
   text += "diagnosis: " + e.diagnosis + "\n";
   return text;
 }

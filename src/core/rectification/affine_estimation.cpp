@@ -1,6 +1,6 @@
 // Self-calibration of the affine correction (see affine_estimation.h): matches from every
 // pair pooled, the row model fitted robustly (affine_row_fit.h), tx from the reference
-// disparity, and the check for position-dependent residuals.
+// disparity, and the check for position-dependent residuals against their standard errors.
 #include "embedded_stereo/core/rectification/affine_estimation.h"
 
 #include <algorithm>
@@ -21,6 +21,8 @@ using affine_internal::RowModel;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kSurfaceRounds = 5;  // re-selections of the residual surface's matches
 constexpr int kSurfaceGrid = 9;    // grid points per side where the surface is evaluated
+constexpr int kMinSurfacePoints = 12;  // matches a residual surface is fitted to, at least
+constexpr int kCellGrid = 8;       // cells per side grouping matches for the jackknife
 
 std::string sizeText(const cv::Size& s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
@@ -39,6 +41,9 @@ Status checkOptions(const AffineEstimationOptions& o) {
   if (!std::isfinite(o.max_disparity)) return Status::Error("affine estimation: max_disparity is not finite");
   if (!(o.insufficiency_threshold > 0) || !std::isfinite(o.insufficiency_threshold)) {
     return Status::Error("affine estimation: insufficiency_threshold must be a positive number of pixels");
+  }
+  if (!(o.insufficiency_significance > 0) || !std::isfinite(o.insufficiency_significance)) {
+    return Status::Error("affine estimation: insufficiency_significance must be a positive number of standard errors");
   }
   return Status::Ok();
 }
@@ -98,39 +103,107 @@ SurfaceTerms surfaceTerms(const cv::Point2d& p, const cv::Size& size) {
   return {{1.0, xn, yn, xn * xn, xn * yn, yn * yn}};
 }
 
-// The quadratic residual surface (see AffineEstimate::position_dependence); false if it
-// cannot be fitted (too few matches).
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+// The quadratic residual surface and its standard errors (see AffineEstimate); false if it
+// cannot be fitted (too few matches, or matches that do not determine a quadratic).
 bool fitResidualSurface(const std::vector<FeatureMatch>& matches, const std::vector<char>& inliers,
                         const RowModel& model, const cv::Point2d& centre, const cv::Size& size,
-                        double threshold, double coefficients[6]) {
+                        double threshold, AffineEstimate* e) {
   const int n = static_cast<int>(matches.size());
   std::vector<double> residual(n);
-  for (int i = 0; i < n; ++i) residual[i] = affine_internal::rowResidual(model, centre, matches[i]);
+  std::vector<SurfaceTerms> terms(n);
+  for (int i = 0; i < n; ++i) {
+    residual[i] = affine_internal::rowResidual(model, centre, matches[i]);
+    terms[i] = surfaceTerms(matches[i].left, size);
+  }
+  const auto row = [&](int i) { return Eigen::Map<const Vector6>(terms[i].t); };
   std::vector<char> use = inliers;
-  Eigen::Matrix<double, 6, 1> c = Eigen::Matrix<double, 6, 1>::Zero();
-  for (int round = 0; round < kSurfaceRounds; ++round) {
-    Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> atb = Eigen::Matrix<double, 6, 1>::Zero();
-    int count = 0;
+  Vector6 c = Vector6::Zero();
+  Matrix6 ata_inverse = Matrix6::Zero();
+  int count = 0;
+  // kSurfaceRounds fits, each on the matches the previous one selected; the last one on the
+  // final selection (so that the statistics below describe exactly the matches fitted).
+  for (int round = 0; round <= kSurfaceRounds; ++round) {
+    Matrix6 ata = Matrix6::Zero();
+    Vector6 atb = Vector6::Zero();
+    count = 0;
     for (int i = 0; i < n; ++i) {
       if (!use[i]) continue;
-      const SurfaceTerms s = surfaceTerms(matches[i].left, size);
-      const Eigen::Map<const Eigen::Matrix<double, 6, 1>> row(s.t);
-      ata += row * row.transpose();
-      atb += row * residual[i];
+      ata += row(i) * row(i).transpose();
+      atb += row(i) * residual[i];
       ++count;
     }
-    if (count < 12) return false;
-    const Eigen::Matrix<double, 6, 1> next = ata.ldlt().solve(atb);
+    if (count < kMinSurfacePoints) return false;
+    const Eigen::FullPivLU<Matrix6> lu(ata);
+    if (!lu.isInvertible()) return false;
+    const Vector6 next = lu.solve(atb);
     if (!next.allFinite()) return false;
     c = next;
-    for (int i = 0; i < n; ++i) {
-      const SurfaceTerms s = surfaceTerms(matches[i].left, size);
-      const double fitted = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(s.t).dot(c);
-      use[i] = std::abs(residual[i] - fitted) < threshold;
-    }
+    ata_inverse = lu.inverse();
+    if (round == kSurfaceRounds) break;
+    for (int i = 0; i < n; ++i) use[i] = std::abs(residual[i] - row(i).dot(c)) < threshold;
   }
-  for (int k = 0; k < 6; ++k) coefficients[k] = c(k);
+
+  // Standard errors. Ordinary least squares: sigma^2 (A^T A)^-1, sigma^2 = sum e^2 / (n - 6).
+  // Jackknife over the cells of a kCellGrid x kCellGrid grid over the image: the surface
+  // refitted with each occupied cell's matches left out (A^T A and A^T r less the cell's part),
+  // Var = (G - 1) / G sum (c_-g - mean)(c_-g - mean)^T over the G occupied cells. It sees what
+  // the ordinary one does not: errors shared by the matches of one place (one object, one
+  // mismatched texture) and terms that rest on a few cells, e.g. a corner far from the rest.
+  const int grid_cells = kCellGrid * kCellGrid;
+  std::vector<Matrix6> cell_ata(grid_cells, Matrix6::Zero());
+  std::vector<Vector6> cell_atb(grid_cells, Vector6::Zero());
+  std::vector<int> cell_count(grid_cells, 0);
+  Matrix6 ata = Matrix6::Zero();
+  Vector6 atb = Vector6::Zero();
+  double squares = 0;
+  for (int i = 0; i < n; ++i) {
+    if (!use[i]) continue;
+    const double error = residual[i] - row(i).dot(c);
+    squares += error * error;
+    const int gx = std::min(kCellGrid - 1, std::max(0, static_cast<int>(matches[i].left.x * kCellGrid / size.width)));
+    const int gy = std::min(kCellGrid - 1, std::max(0, static_cast<int>(matches[i].left.y * kCellGrid / size.height)));
+    const int g = gy * kCellGrid + gx;
+    const Matrix6 outer = row(i) * row(i).transpose();
+    cell_ata[g] += outer;
+    cell_atb[g] += row(i) * residual[i];
+    ata += outer;
+    atb += row(i) * residual[i];
+    ++cell_count[g];
+  }
+  const int cells = static_cast<int>(std::count_if(cell_count.begin(), cell_count.end(), [](int k) { return k > 0; }));
+  const Matrix6 ols = (squares / (count - 6)) * ata_inverse;
+  // Fewer occupied cells than unknowns + 1, or a cell without which the surface is not
+  // determined: the terms cannot be judged (infinite standard errors).
+  bool determined = cells > 6;
+  std::vector<Vector6> leave_out;
+  for (int g = 0; g < grid_cells && determined; ++g) {
+    if (cell_count[g] == 0) continue;
+    const Eigen::FullPivLU<Matrix6> lu(ata - cell_ata[g]);
+    if (!lu.isInvertible()) {
+      determined = false;
+      break;
+    }
+    leave_out.push_back(lu.solve(atb - cell_atb[g]));
+  }
+  Matrix6 jackknife = Matrix6::Constant(INFINITY);
+  if (determined) {
+    Vector6 mean = Vector6::Zero();
+    for (const Vector6& v : leave_out) mean += v;
+    mean /= static_cast<double>(leave_out.size());
+    jackknife = Matrix6::Zero();
+    for (const Vector6& v : leave_out) jackknife += (v - mean) * (v - mean).transpose();
+    jackknife *= (cells - 1.0) / cells;
+  }
+  for (int k = 0; k < 6; ++k) {
+    e->residual_surface[k] = c(k);
+    e->residual_surface_se[k] = std::sqrt(std::max({0.0, ols(k, k), jackknife(k, k)}));
+  }
+  e->surface_points = count;
+  e->surface_cells = cells;
+  e->surface_sigma = std::sqrt(squares / count);
   return true;
 }
 
@@ -147,36 +220,95 @@ double surfaceSpread(const double c[6]) {
   return hi - lo;
 }
 
-// Words for the user about the residual surface.
-std::string diagnose(const AffineEstimate& e, const AffineEstimationOptions& o) {
+// The terms affine correction cannot remove, each judged against its standard error and the
+// smallest swing that matters (AffineEstimationOptions).
+std::vector<ResidualSurfaceTerm> positionTerms(const AffineEstimate& e, const AffineEstimationOptions& o) {
+  struct Definition {
+    const char* name;
+    int index;                     // into residual_surface
+    double swing_per_coefficient;  // the term's range over xn, yn in [-1, 1] per unit coefficient
+  };
+  std::vector<Definition> definitions;
+  if (!o.fit_scale) definitions.push_back({"scale (y)", 2, 2.0});
+  definitions.push_back({"lens (x^2)", 3, 1.0});
+  definitions.push_back({"yaw (x*y)", 4, 2.0});
+  definitions.push_back({"pitch (y^2)", 5, 1.0});
+  std::vector<ResidualSurfaceTerm> terms;
+  for (const Definition& d : definitions) {
+    ResidualSurfaceTerm t;
+    t.name = d.name;
+    t.index = d.index;
+    t.swing = d.swing_per_coefficient * std::abs(e.residual_surface[d.index]);
+    t.standard_error = d.swing_per_coefficient * e.residual_surface_se[d.index];
+    t.significance = t.standard_error > 0 ? t.swing / t.standard_error : (t.swing > 0 ? INFINITY : 0.0);
+    t.counts = t.significance >= o.insufficiency_significance && t.swing >= o.insufficiency_threshold;
+    terms.push_back(t);
+  }
+  return terms;
+}
+
+std::string fixed(double value, int digits) {
   std::ostringstream text;
-  text.precision(2);
   text << std::fixed;
-  if (e.sufficient) {
-    text << "affine correction is sufficient: the vertical residual varies by " << e.position_dependence
-         << " px across the image (threshold " << o.insufficiency_threshold << " px)";
-    return text.str();
-  }
-  const double* c = e.residual_surface;
-  // Each term's swing over the image: linear terms 2|c|, x^2 and y^2 |c|, xy 2|c|.
-  const double yaw = 2 * std::abs(c[4]), pitch = std::abs(c[5]), lens = std::abs(c[3]);
-  const double scale = 2 * std::abs(c[2]);
-  text << "affine correction is NOT sufficient: after the affine fit the vertical residual still varies by "
-       << e.position_dependence << " px across the image (threshold " << o.insufficiency_threshold << " px)";
-  if (!o.fit_scale && scale >= std::max({yaw, pitch, lens})) {
-    text << ", mostly growing with y as a focal-length difference does: try fitting the scale (--fit-scale);"
-         << " if that does not help,";
-  } else if (yaw >= pitch && yaw >= lens) {
-    text << ", mostly growing towards the corners (x*y) as a relative yaw of the cameras does;";
-  } else if (pitch >= lens) {
-    text << ", mostly growing towards the top and bottom (y^2) as a relative pitch of the cameras does;";
-  } else {
-    text << ", mostly growing towards the left and right (x^2) as pitch or a lens difference does;";
-  }
-  text << " the rig has pitch / yaw (or lens) differences that a roll and shift cannot remove."
-       << " Use the rectify nodelet's `calibrated` mode with a full stereo calibration"
-       << " (ROS camera_calibration's cameracalibrator.py, or cv::stereoCalibrate) instead.";
+  text.precision(digits);
+  text << value;
   return text.str();
+}
+
+// "pitch (y^2) 0.72 +- 0.09 px (8.4 standard errors)"
+std::string termText(const ResidualSurfaceTerm& t) {
+  return t.name + " " + fixed(t.swing, 2) + " +- " + fixed(t.standard_error, 2) + " px (" +
+         fixed(t.significance, 1) + " standard errors)";
+}
+
+// How close a term comes to counting: 1 where it meets the nearer of its two limits.
+double closeness(const ResidualSurfaceTerm& t, const AffineEstimationOptions& o) {
+  return std::min(t.significance / o.insufficiency_significance, t.swing / o.insufficiency_threshold);
+}
+
+// Words for the user about the residual surface: what was measured and against what.
+std::string diagnose(const AffineEstimate& e, const AffineEstimationOptions& o) {
+  const std::string limits = fixed(o.insufficiency_threshold, 2) + " px and " +
+                             fixed(o.insufficiency_significance, 1) + " standard errors";
+  std::string text;
+  if (e.sufficient) {
+    const ResidualSurfaceTerm* closest = nullptr;
+    for (const ResidualSurfaceTerm& t : e.position_terms) {
+      if (closest == nullptr || closeness(t, o) > closeness(*closest, o)) closest = &t;
+    }
+    text = "affine correction is sufficient: no position-dependent term of the vertical residual after the fit"
+           " reaches both " + limits;
+    if (closest != nullptr) text += " (the closest: " + termText(*closest) + ")";
+    if (e.surface_cells <= 6) {
+      text += "; but the matches lie in only " + std::to_string(e.surface_cells) +
+              " of the 64 cells of the image, too few to judge pitch / yaw: give pairs with texture all over";
+    }
+    return text;
+  }
+  const ResidualSurfaceTerm* largest = nullptr;
+  std::string counted;
+  for (const ResidualSurfaceTerm& t : e.position_terms) {
+    if (!t.counts) continue;
+    if (largest == nullptr || t.swing > largest->swing) largest = &t;
+    counted += (counted.empty() ? "" : ", ") + termText(t);
+  }
+  text = "affine correction is NOT sufficient: after the affine fit the vertical residual still changes across the"
+         " image by " + counted + ", each at least " + limits;
+  const std::string& name = largest->name;
+  if (name.rfind("scale", 0) == 0) {
+    text += "; mostly growing with y as a focal-length difference does: try fitting the scale (--fit-scale);"
+            " if that does not help,";
+  } else if (name.rfind("yaw", 0) == 0) {
+    text += "; mostly growing towards the corners (x*y) as a relative yaw of the cameras does;";
+  } else if (name.rfind("pitch", 0) == 0) {
+    text += "; mostly growing towards the top and bottom (y^2) as a relative pitch of the cameras does;";
+  } else {
+    text += "; mostly growing towards the left and right (x^2) as a lens difference does;";
+  }
+  text += " the rig has pitch / yaw (or lens) differences that a roll and shift cannot remove."
+          " Use the rectify nodelet's `calibrated` mode with a full stereo calibration"
+          " (ROS camera_calibration's cameracalibrator.py, or cv::stereoCalibrate) instead.";
+  return text;
 }
 
 }  // namespace
@@ -257,12 +389,13 @@ Status estimateAffineCorrection(const std::vector<AffineEstimationPair>& pairs,
   e.before = summarize(before);
   e.after = summarize(after);
 
-  if (!fitResidualSurface(matches, inliers, model, centre, size, options.ransac_threshold,
-                          e.residual_surface)) {
+  if (!fitResidualSurface(matches, inliers, model, centre, size, options.ransac_threshold, &e)) {
     return Status::Error("affine estimation: too few inliers to check the residual for position dependence" + advice);
   }
   e.position_dependence = surfaceSpread(e.residual_surface);
-  e.sufficient = e.position_dependence <= options.insufficiency_threshold;
+  e.position_terms = positionTerms(e, options);
+  e.sufficient = std::none_of(e.position_terms.begin(), e.position_terms.end(),
+                              [](const ResidualSurfaceTerm& t) { return t.counts; });
   e.diagnosis = diagnose(e, options);
   *estimate = e;
   return Status::Ok();

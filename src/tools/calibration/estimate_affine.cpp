@@ -45,6 +45,7 @@ Status parseArguments(int argc, const char* const* argv, EstimateAffineArguments
                              arg == "--reference-disparity" || arg == "--reference-scale" ||
                              arg == "--features" || arg == "--max-features" ||
                              arg == "--max-disparity" || arg == "--insufficiency-threshold" ||
+                             arg == "--insufficiency-significance" ||
                              arg == "--bag" || arg == "--namespace" || arg == "--bag-pairs";
     if (!takes_value) return Status::Error("unknown argument '" + arg + "'");
     if (i + 1 >= argc) return Status::Error(arg + " needs a value");
@@ -74,6 +75,8 @@ Status parseArguments(int argc, const char* const* argv, EstimateAffineArguments
       s = parseDouble(arg, value, &args->options.max_disparity);
     } else if (arg == "--insufficiency-threshold") {
       s = parseDouble(arg, value, &args->options.insufficiency_threshold);
+    } else if (arg == "--insufficiency-significance") {
+      s = parseDouble(arg, value, &args->options.insufficiency_significance);
     } else if (arg == "--reference-scale") {
       s = parseDouble(arg, value, &args->reference_scale);
       if (s.ok() && !(args->reference_scale > 0)) s = Status::Error("--reference-scale must be positive");
@@ -147,12 +150,17 @@ std::string estimateAffineUsage() {
          "                                 in pixels / --reference-scale): tx makes disparities agree\n"
          "                                 with it; without it tx stays 0 (rows cannot determine it)\n"
          "  --reference-scale S            8-bit .png references hold disparity x S [1]\n"
-         "  --insufficiency-threshold PX   position-dependent residual beyond which affine is not\n"
-         "                                 enough [1]\n"
+         "  --insufficiency-threshold PX   affine is called not enough when a position-dependent term\n"
+         "                                 of the residual after the fit (pitch y^2, yaw x*y, lens x^2;\n"
+         "                                 scale y without --fit-scale) changes the rows by at least\n"
+         "                                 PX across the image [0.4] ...\n"
+         "  --insufficiency-significance Z ... and by at least Z times its own standard error (from\n"
+         "                                 the matches: noise, uneven coverage) [5]\n"
          "  -h, --help                     this text\n"
          "Exit status: 0 written; 1 failed (unreadable input, different sizes, too few matches,\n"
          "write error); 2 bad arguments; 3 written, but an affine correction is not enough for this\n"
-         "rig (pitch / yaw: use `calibrated` mode with a full calibration).\n";
+         "rig (pitch / yaw / lens: use `calibrated` mode with a full calibration; the report lists\n"
+         "each term's swing and standard error).\n";
 }
 
 int runEstimateAffine(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {

@@ -1,7 +1,8 @@
 // Affine self-calibration: on real rectified pairs (Aloe; cones and teddy from ../shared/data)
 // whose right view was misaligned by a known correction's inverse, the estimate recovers the
 // correction (roll within 0.05 degrees, ty and tx within 0.2 px); a camera with yaw or pitch is
-// reported as insufficient; bad input is refused with the reason.
+// reported as insufficient (affine_insufficiency_test.cpp has the rule's sweep in both
+// directions); bad input is refused with the reason.
 //
 // The pairs are rectified, but not perfectly, and their ground truth is not perfect either:
 // the untouched pairs measure up to 0.03 degrees of roll, and on Aloe the features' disparities
@@ -226,6 +227,11 @@ TEST(AffineEstimationTest, YawOrPitchIsReportedAsInsufficient) {
                   e.correction.ty, e.inliers, e.diagnosis.c_str());
       EXPECT_FALSE(e.sufficient);
       EXPECT_GT(e.position_dependence, AffineEstimationOptions{}.insufficiency_threshold);
+      bool named_term_counts = false;
+      for (const ResidualSurfaceTerm& t : e.position_terms) {
+        if (t.name.rfind(k.named, 0) == 0) named_term_counts = t.counts;
+      }
+      EXPECT_TRUE(named_term_counts) << e.diagnosis;
       EXPECT_NE(e.diagnosis.find("calibrated"), std::string::npos) << e.diagnosis;
       EXPECT_NE(e.diagnosis.find(k.named), std::string::npos) << e.diagnosis;
     }
@@ -239,10 +245,29 @@ TEST(AffineEstimationTest, ReportStatesTheNumbersAndTheDiagnosis) {
   e.before = {4.25, 11.5, 640};
   e.after = {0.125, 0.5, 640};
   e.correction.roll_degrees = 1.5;
+  e.surface_points = 600;
+  e.surface_cells = 41;
+  e.surface_sigma = 0.175;
+  e.position_dependence = 0.5;
+  ResidualSurfaceTerm pitch;
+  pitch.name = "pitch (y^2)";
+  pitch.swing = 0.25;
+  pitch.standard_error = 0.125;
+  pitch.significance = 2.0;
+  ResidualSurfaceTerm yaw;
+  yaw.name = "yaw (x*y)";
+  yaw.swing = 1.5;
+  yaw.standard_error = 0.25;
+  yaw.significance = 6.0;
+  yaw.counts = true;
+  e.position_terms = {pitch, yaw};
   e.diagnosis = "affine correction is sufficient";
   const std::string report = affineEstimateReport(e);
   for (const char* expected : {"812 plausible", "640 inliers", "median 4.250 px, p95 11.500 px",
                                "median 0.125 px, p95 0.500 px", "roll 1.5000 deg", "tx: 0, not estimated",
+                               "600 matches in 41 of 64 cells, 0.175 px RMS", "spread 0.500 px",
+                               "pitch (y^2)  swing 0.250 px, standard error 0.125 px: 2.0 standard errors\n",
+                               "yaw (x*y)    swing 1.500 px, standard error 0.250 px: 6.0 standard errors -> counts\n",
                                "diagnosis: affine correction is sufficient"}) {
     EXPECT_NE(report.find(expected), std::string::npos) << expected << " in\n" << report;
   }
@@ -291,6 +316,9 @@ TEST(AffineEstimationTest, RefusesBadInputNamingTheProblem) {
   o = defaults;
   o.ransac_threshold = 0;
   EXPECT_NE(message({{a, a, cv::Mat()}}, o).find("ransac_threshold"), std::string::npos);
+  o = defaults;
+  o.insufficiency_threshold = -1;
+  EXPECT_NE(message({{a, a, cv::Mat()}}, o).find("insufficiency_threshold"), std::string::npos);
   o = defaults;
   o.max_features = 3;
   EXPECT_NE(message({{a, a, cv::Mat()}}, o).find("max_features"), std::string::npos);
