@@ -4,7 +4,8 @@
 // host-side cost; fpga_offload.cpp), and census / semi-global matching against OpenCV's
 // StereoSGBM-3way. Not a test: it prints tables.
 //
-//   stereo_benchmark [--repeat N] [--fpga-only | --rectification-only | --semi-global-only]
+//   stereo_benchmark [--repeat N] [--matching-only | --fpga-only | --rectification-only |
+//                     --semi-global-only]
 //   (N timed frames per measurement, default 15)
 //
 // Ours: CpuBackend, prefilter none, subpixel off, no checks: plain winner-take-all SAD, which
@@ -12,6 +13,12 @@
 // disparity). StereoBM: same window and range, texture 0, uniqueness 0, speckle 0,
 // disp12MaxDiff -1. StereoBM cannot run without a prefilter; it uses its cheapest, x-Sobel
 // (cap 31, one pass over the image), so the ratio compares the matching work.
+// Each single-thread case runs with every SAD kernel this CPU has (SadMatcher::forceSimd):
+// the automatic choice (AVX2 on x86-64 with AVX2), then the others, among them "baseline",
+// the 128-bit universal-intrinsics build, the vector width of NEON: its row is what the
+// 128-bit path costs against StereoBM on the same machine (StereoBM's own loops are 128-bit
+// universal intrinsics too). The "kernel" column says which kernel ran. Time aarch64 on the
+// hardware itself, never under an emulator (qemu is not a timer).
 // Images: Debian's Aloe pair (opencv-doc) resized to each size, else random texture.
 #include <algorithm>
 #include <chrono>
@@ -141,9 +148,12 @@ cv::Ptr<cv::StereoBM> matchingOnlyStereoBm(const BenchmarkCase& c) {
 }
 
 // Times ours and StereoBM alternately (ours, BM, ours, BM) so that load on a shared machine
-// hits both alike; each result is the smaller median of its two rounds.
-void runMatchingCase(const BenchmarkCase& c, bool single_thread, int repeat) {
+// hits both alike; each result is the smaller median of its two rounds. `kernel`: the SAD
+// kernel to force ("" = the automatic choice); restored afterwards. Returns the process-CPU
+// ratio StereoBM / ours.
+double runMatchingCase(const BenchmarkCase& c, bool single_thread, int repeat, const std::string& kernel = "") {
   cv::setNumThreads(single_thread ? 1 : -1);  // -1: OpenCV's default (all cores)
+  check(SadMatcher::forceSimd(kernel), "forceSimd");
   const StereoPair pair = makePair(c.width, c.height);
   CpuBackend backend;
   check(backend.configure(rawMatcherOptions(c, single_thread ? 1 : 0)), "configure");
@@ -159,10 +169,12 @@ void runMatchingCase(const BenchmarkCase& c, bool single_thread, int repeat) {
     bm_t = {std::min(bm_t.wall_ms, b.wall_ms), std::min(bm_t.cpu_ms, b.cpu_ms)};
   }
   const std::string size = std::to_string(c.width) + "x" + std::to_string(c.height);
-  std::printf("%-9s %5d %4dx%-2d %-7s | %8.2f %8.2f %6.2f | %8.2f %8.2f %6.2f\n", size.c_str(),
+  std::printf("%-9s %5d %4dx%-2d %-7s %-8s | %8.2f %8.2f %6.2f | %8.2f %8.2f %6.2f\n", size.c_str(),
               c.disparity_range, c.window_size, c.window_size, single_thread ? "1" : "all",
-              ours_t.wall_ms, bm_t.wall_ms, bm_t.wall_ms / ours_t.wall_ms, ours_t.cpu_ms,
-              bm_t.cpu_ms, bm_t.cpu_ms / ours_t.cpu_ms);
+              SadMatcher::simdName(), ours_t.wall_ms, bm_t.wall_ms, bm_t.wall_ms / ours_t.wall_ms,
+              ours_t.cpu_ms, bm_t.cpu_ms, bm_t.cpu_ms / ours_t.cpu_ms);
+  check(SadMatcher::forceSimd(""), "forceSimd");
+  return bm_t.cpu_ms / ours_t.cpu_ms;
 }
 
 // Census costs and semi-global aggregation (issue 11) against OpenCV's StereoSGBM in MODE_SGBM_3WAY
@@ -344,10 +356,12 @@ void runRectificationCosts(int repeat) {
 int main(int argc, char** argv) {
   using embedded_stereo::BenchmarkCase;
   int repeat = 15;
-  bool fpga_only = false, rectification_only = false, semi_global_only = false;
+  bool fpga_only = false, rectification_only = false, semi_global_only = false, matching_only = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
       repeat = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--matching-only") == 0) {
+      matching_only = true;
     } else if (std::strcmp(argv[i], "--fpga-only") == 0) {
       fpga_only = true;
     } else if (std::strcmp(argv[i], "--rectification-only") == 0) {
@@ -355,7 +369,9 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(argv[i], "--semi-global-only") == 0) {
       semi_global_only = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--repeat N] [--fpga-only | --rectification-only | --semi-global-only]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--repeat N] [--matching-only | --fpga-only | --rectification-only | "
+                   "--semi-global-only]\n",
                    argv[0]);
       return 2;
     }
@@ -374,17 +390,41 @@ int main(int argc, char** argv) {
   }
   const std::vector<BenchmarkCase> cases{{352, 288, 32, 7}, {640, 480, 64, 9}, {1280, 720, 128, 9}};
   const embedded_stereo::StereoPair sample = embedded_stereo::makePair(64, 48);
-  std::printf("SAD kernel: %s; OpenCV %s, %d threads by default; images: %s; median of %d frames\n",
-              embedded_stereo::SadMatcher::simdName(), CV_VERSION, cv::getNumberOfCPUs(),
+  using embedded_stereo::SadMatcher;
+  const std::string automatic = SadMatcher::simdName();
+  std::vector<std::string> other_kernels;  // every other kernel this CPU runs, baseline among them
+  for (const std::string& k : SadMatcher::availableSimd()) {
+    if (k != automatic) other_kernels.push_back(k);
+  }
+  std::string kernel_list = automatic + " (automatic)";
+  for (const std::string& k : other_kernels) kernel_list += ", " + k;
+  std::printf("SAD kernel: %s; this CPU runs %s (baseline: 128-bit universal intrinsics, NEON's width); "
+              "OpenCV %s, %d threads by default; images: %s; median of %d frames\n",
+              automatic.c_str(), kernel_list.c_str(), CV_VERSION, cv::getNumberOfCPUs(),
               sample.source.c_str(), repeat);
   std::printf("times in ms per frame (wall, then process CPU); ratio = StereoBM / ours "
-              "(>= 1: ours at least as fast)\n\n");
-  std::printf("%-9s %5s %7s %-7s | %8s %8s %6s | %8s %8s %6s\n", "size", "range", "window",
-              "threads", "ours", "BM", "ratio", "ours cpu", "BM cpu", "ratio");
+              "(>= 1: ours at least as fast); one thread: a row per SAD kernel\n\n");
+  std::printf("%-9s %5s %7s %-7s %-8s | %8s %8s %6s | %8s %8s %6s\n", "size", "range", "window",
+              "threads", "kernel", "ours", "BM", "ratio", "ours cpu", "BM cpu", "ratio");
+  // The 128-bit kernel's ratio at 640x480/64/9x9 on one thread (the issue's figure), < 0 if none ran.
+  double baseline_ratio = -1.0;
   for (bool single_thread : {true, false}) {
     if (fpga_only) break;
-    for (const BenchmarkCase& c : cases) embedded_stereo::runMatchingCase(c, single_thread, repeat);
+    for (size_t i = 0; i < cases.size(); ++i) {
+      const double r = embedded_stereo::runMatchingCase(cases[i], single_thread, repeat);
+      if (single_thread && i == 1 && automatic == "baseline") baseline_ratio = r;
+      if (!single_thread) continue;
+      for (const std::string& k : other_kernels) {
+        const double rk = embedded_stereo::runMatchingCase(cases[i], true, repeat, k);
+        if (i == 1 && k == "baseline") baseline_ratio = rk;
+      }
+    }
   }
+  if (!fpga_only && baseline_ratio > 0) {
+    std::printf("\n128-bit (baseline) kernel against StereoBM, 640x480/64/9x9, one thread: "
+                "StereoBM / ours %.2f (process CPU; >= 1: at least as fast)\n", baseline_ratio);
+  }
+  if (matching_only) return 0;
   if (!fpga_only) embedded_stereo::runConfidenceCosts(cases[1], repeat);
   if (!fpga_only) embedded_stereo::runRectificationCosts(repeat);
   if (!fpga_only) embedded_stereo::runSemiGlobalCases(repeat);
