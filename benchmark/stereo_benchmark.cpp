@@ -392,6 +392,7 @@ int main(int argc, char** argv) {
   const embedded_stereo::StereoPair sample = embedded_stereo::makePair(64, 48);
   using embedded_stereo::SadMatcher;
   const std::string automatic = SadMatcher::simdName();
+  const std::string baseline = SadMatcher::availableSimd().front();  // "baseline" or "neon": 128-bit
   std::vector<std::string> other_kernels;  // every other kernel this CPU runs, baseline among them
   for (const std::string& k : SadMatcher::availableSimd()) {
     if (k != automatic) other_kernels.push_back(k);
@@ -412,17 +413,17 @@ int main(int argc, char** argv) {
     if (fpga_only) break;
     for (size_t i = 0; i < cases.size(); ++i) {
       const double r = embedded_stereo::runMatchingCase(cases[i], single_thread, repeat);
-      if (single_thread && i == 1 && automatic == "baseline") baseline_ratio = r;
+      if (single_thread && i == 1 && automatic == baseline) baseline_ratio = r;
       if (!single_thread) continue;
       for (const std::string& k : other_kernels) {
         const double rk = embedded_stereo::runMatchingCase(cases[i], true, repeat, k);
-        if (i == 1 && k == "baseline") baseline_ratio = rk;
+        if (i == 1 && k == baseline) baseline_ratio = rk;
       }
     }
   }
   if (!fpga_only && baseline_ratio > 0) {
-    std::printf("\n128-bit (baseline) kernel against StereoBM, 640x480/64/9x9, one thread: "
-                "StereoBM / ours %.2f (process CPU; >= 1: at least as fast)\n", baseline_ratio);
+    std::printf("\n128-bit (%s) kernel against StereoBM, 640x480/64/9x9, one thread: "
+                "StereoBM / ours %.2f (process CPU; >= 1: at least as fast)\n", baseline.c_str(), baseline_ratio);
   }
   if (matching_only) return 0;
   if (!fpga_only) embedded_stereo::runConfidenceCosts(cases[1], repeat);

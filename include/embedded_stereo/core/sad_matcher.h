@@ -41,9 +41,9 @@ class SadMatcher {
   // Fails (with the reason) on mismatched sizes or types, or images smaller than the window.
   Status compute(const cv::Mat& left, const cv::Mat& right, MatchingEvidence* evidence);
 
-  // Name of the SIMD kernel chosen at run time ("avx2", "baseline").
+  // Name of the SIMD kernel chosen at run time ("avx2", "baseline" on x86-64, "neon" on aarch64).
   static const char* simdName();
-  // Kernels usable on this CPU ("baseline" always first).
+  // Kernels usable on this CPU (the baseline build, "baseline" or "neon", always first).
   static std::vector<std::string> availableSimd();
   // Forces a kernel for the whole process (tests, benchmarks); "" restores the automatic choice.
   // Not thread-safe: call before matching starts.

@@ -12,6 +12,12 @@
 #else
 #define EMBEDDED_STEREO_HAVE_AVX2_GATHER 0
 #endif
+#if defined(__aarch64__) && defined(__ARM_NEON)
+#include <arm_neon.h>
+#define EMBEDDED_STEREO_HAVE_NEON_GATHER 1
+#else
+#define EMBEDDED_STEREO_HAVE_NEON_GATHER 0
+#endif
 
 namespace embedded_stereo {
 
@@ -73,7 +79,54 @@ __attribute__((target("avx2"))) void gatherOffsetsAvx2(const int16_t* best, cons
 }
 #endif
 
+#if EMBEDDED_STEREO_HAVE_NEON_GATHER
+// The same with NEON (every aarch64 CPU has it), 8 pixels at a time. NEON has no gather: the 8
+// right disparities are loaded lane by lane (at x_r, or at 0 outside the row), the bounds,
+// validity, difference and narrowing are vector operations.
+void gatherOffsetsNeon(const int16_t* best, const int16_t* right, int cols, int16_t* offset) {
+  const int16_t lane_init[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  const int32x4_t lane_lo = vmovl_s16(vld1_s16(lane_init)), lane_hi = vmovl_s16(vld1_s16(lane_init + 4));
+  const int32x4_t columns = vdupq_n_s32(cols);
+  const int16x8_t invalid = vdupq_n_s16(kInvalidDisparity16);
+  int x = 0;
+  for (; x + 8 <= cols; x += 8) {
+    const int16x8_t d = vld1q_s16(best + x);
+    const int32x4_t base = vdupq_n_s32(x);
+    // x_r = x + lane - d in 32 bits (d = -32768 for an invalid best disparity).
+    const int32x4_t xr_lo = vsubq_s32(vaddq_s32(base, lane_lo), vmovl_s16(vget_low_s16(d)));
+    const int32x4_t xr_hi = vsubq_s32(vaddq_s32(base, lane_hi), vmovl_s16(vget_high_s16(d)));
+    // Unsigned x_r < cols: inside the row.
+    const uint32x4_t in_lo = vcltq_u32(vreinterpretq_u32_s32(xr_lo), vreinterpretq_u32_s32(columns));
+    const uint32x4_t in_hi = vcltq_u32(vreinterpretq_u32_s32(xr_hi), vreinterpretq_u32_s32(columns));
+    const uint16x8_t inside = vcombine_u16(vmovn_u32(in_lo), vmovn_u32(in_hi));
+    int32_t index[8];
+    vst1q_s32(index, vandq_s32(xr_lo, vreinterpretq_s32_u32(in_lo)));  // 0 outside
+    vst1q_s32(index + 4, vandq_s32(xr_hi, vreinterpretq_s32_u32(in_hi)));
+    int16x8_t rd = vdupq_n_s16(0);
+    rd = vld1q_lane_s16(right + index[0], rd, 0);
+    rd = vld1q_lane_s16(right + index[1], rd, 1);
+    rd = vld1q_lane_s16(right + index[2], rd, 2);
+    rd = vld1q_lane_s16(right + index[3], rd, 3);
+    rd = vld1q_lane_s16(right + index[4], rd, 4);
+    rd = vld1q_lane_s16(right + index[5], rd, 5);
+    rd = vld1q_lane_s16(right + index[6], rd, 6);
+    rd = vld1q_lane_s16(right + index[7], rd, 7);
+    const uint16x8_t valid = vandq_u16(inside, vmvnq_u16(vceqq_s16(rd, invalid)));
+    // rd - d as the scalar code computes it: in 32 bits, saturated to int16 (both valid:
+    // |rd - d| fits, so the saturation only matters where the lane is replaced anyway).
+    const int16x8_t diff = vcombine_s16(vqmovn_s32(vsubl_s16(vget_low_s16(rd), vget_low_s16(d))),
+                                        vqmovn_s32(vsubl_s16(vget_high_s16(rd), vget_high_s16(d))));
+    vst1q_s16(offset + x, vbslq_s16(valid, diff, invalid));
+  }
+  gatherOffsetsScalar(best, right, x, cols, offset);
+}
+#endif
+
 void gatherOffsets(const int16_t* best, const int16_t* right, int cols, int16_t* offset) {
+#if EMBEDDED_STEREO_HAVE_NEON_GATHER
+  gatherOffsetsNeon(best, right, cols, offset);
+  return;
+#endif
 #if EMBEDDED_STEREO_HAVE_AVX2_GATHER
   static const bool avx2 = __builtin_cpu_supports("avx2");
   if (avx2) {

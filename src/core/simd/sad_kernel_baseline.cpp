@@ -1,4 +1,6 @@
-// SAD stripe kernels compiled for the baseline instruction set.
+// SAD stripe kernels compiled for the baseline instruction set: SSE2 on x86-64, NEON (Advanced
+// SIMD, every aarch64 CPU has it) on aarch64, where the universal intrinsics are NEON's own
+// instructions (vminvq_u16 for the horizontal minima, vzip for the argmin keys).
 
 #include <algorithm>
 #include <cstdint>
@@ -17,7 +19,12 @@ namespace {
 }  // namespace baseline
 
 const KernelSet& baselineKernels() {
-  static const KernelSet set{"baseline", cv::v_uint16::nlanes, cv::v_uint32::nlanes,
+#if CV_NEON
+  static const char* const name = "neon";
+#else
+  static const char* const name = "baseline";
+#endif
+  static const KernelSet set{name, cv::v_uint16::nlanes, cv::v_uint32::nlanes,
                              &baseline::matchStripe<cv::v_uint16>, &baseline::matchStripe<cv::v_uint32>};
   return set;
 }

@@ -168,8 +168,14 @@ TEST(SadMatcher, RecoversAKnownShift) {
 
 TEST(SadMatcher, ForcingAnUnknownKernelFails) {
   EXPECT_FALSE(SadMatcher::forceSimd("neon-on-x86").ok());
-  EXPECT_TRUE(SadMatcher::forceSimd("baseline").ok());
-  EXPECT_STREQ(SadMatcher::simdName(), "baseline");
+  const std::string baseline = SadMatcher::availableSimd().front();
+#if defined(__aarch64__)
+  EXPECT_EQ(baseline, "neon");
+#else
+  EXPECT_EQ(baseline, "baseline");
+#endif
+  EXPECT_TRUE(SadMatcher::forceSimd(baseline).ok());
+  EXPECT_EQ(SadMatcher::simdName(), baseline);
   EXPECT_TRUE(SadMatcher::forceSimd("").ok());
 }
 
