@@ -147,7 +147,7 @@ if(CATKIN_ENABLE_TESTING)
   include_directories(${std_srvs_INCLUDE_DIRS})
   set(TEST_DEFS EMBEDDED_STEREO_SHARED_DATA="${EMBEDDED_STEREO_SHARED_DATA}"
                 EMBEDDED_STEREO_SOURCE_DIR="${EMBEDDED_STEREO_REAL_SOURCE_DIR}"
-                EMBEDDED_STEREO_FPGA_EMULATOR="$<TARGET_FILE:fpga_emulator>"
+                EMBEDDED_STEREO_FPGA_EMULATOR="${FPGA_EMULATOR_COMMAND}"
                 EMBEDDED_STEREO_FPGA_VERILOG_INCLUDE="${FPGA_INTERFACE_VERILOG}")
   file(GLOB TEST_SUPPORT ${PROJECT_SOURCE_DIR}/test/support/*.cpp)
   add_library(embedded_stereo_test_support ${TEST_SUPPORT} test/support/test_data.h)

@@ -46,7 +46,9 @@ std::string statusValue(const BackendStatus& s, const std::string& key) {
   return "?";
 }
 
-// fpga_emulator beside this executable, serving shm:NAME until stopped.
+// fpga_emulator beside this executable, serving shm:NAME until stopped; or the program that
+// EMBEDDED_STEREO_FPGA_EMULATOR_COMMAND names (scripts/run_arm64.sh: a script that starts the
+// aarch64 fpga_emulator through qemu, as a program under qemu-user cannot start it itself).
 class Emulator {
  public:
   explicit Emulator(const std::string& name) {
@@ -54,7 +56,9 @@ class Emulator {
     const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
     std::string dir = n > 0 ? std::string(self, n) : "";
     dir = dir.substr(0, dir.find_last_of('/'));
-    const std::string path = dir + "/fpga_emulator", device = "shm:" + name;
+    const char* command = std::getenv("EMBEDDED_STEREO_FPGA_EMULATOR_COMMAND");
+    const std::string path = command && *command ? std::string(command) : dir + "/fpga_emulator";
+    const std::string device = "shm:" + name;
     std::fflush(stdout);  // the child must not print what this process has buffered
     pid_ = ::fork();
     if (pid_ == 0) {

@@ -48,12 +48,21 @@ file(GLOB RTL_SOURCES ${PROJECT_SOURCE_DIR}/hw/rtl/*.v)
 set(VERILATED_DIR ${EMBEDDED_STEREO_GENERATED_DIR}/verilated)
 set(VERILATED_LIBRARY ${VERILATED_DIR}/Vstereo_sad_core__ALL.a)
 set(VERILATOR_ROOT /usr/share/verilator)
+# A cross build (scripts/test_arm64.sh) compiles the Verilated C++ with its own compiler and
+# sysroot: verilator (a build-machine program) only writes it.
+set(VERILATOR_CROSS_ARGS "")
+if(CMAKE_CROSSCOMPILING)
+  set(VERILATOR_CROSS_ARGS -MAKEFLAGS "CXX=${CMAKE_CXX_COMPILER} LINK=${CMAKE_CXX_COMPILER} AR=${CMAKE_AR}")
+  if(CMAKE_SYSROOT)
+    list(APPEND VERILATOR_CROSS_ARGS -CFLAGS "--sysroot=${CMAKE_SYSROOT}")
+  endif()
+endif()
 add_custom_command(
   OUTPUT ${VERILATED_LIBRARY} ${VERILATED_DIR}/Vstereo_sad_core.h
   COMMAND ${CMAKE_COMMAND} -E remove_directory ${VERILATED_DIR}
   COMMAND /usr/bin/verilator --cc --build -j 2 -O3 -Wall --top-module stereo_sad_core
           --prefix Vstereo_sad_core --Mdir ${VERILATED_DIR} -I${PROJECT_SOURCE_DIR}/hw/rtl
-          -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator.log
+          -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator.log
   DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG}
   COMMENT "Verilating hw/rtl/stereo_sad_core.v")
 add_custom_target(embedded_stereo_verilated DEPENDS ${VERILATED_LIBRARY})
@@ -73,10 +82,30 @@ target_include_directories(embedded_stereo_backends PRIVATE ${VERILATED_DIR} ${V
                            ${VERILATOR_ROOT}/include/vltstd)
 find_package(Threads REQUIRED)
 target_link_libraries(embedded_stereo_backends embedded_stereo_core rt ${VERILATED_LIBRARY} Threads::Threads)
+# Float results are the same bytes on every CPU (test/backends/cross_architecture_digest_test):
+# GCC fuses a * b + c into one FMA instruction (-ffp-contract=fast, one rounding instead of two)
+# wherever the target has one, as aarch64 always does and the x86-64 baseline does not. (x86-64
+# keeps its flags: the committed digests were written there, by its baseline and AVX2 builds.)
+if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  target_compile_options(embedded_stereo_core PRIVATE -ffp-contract=off)
+  target_compile_options(embedded_stereo_backends PRIVATE -ffp-contract=off)
+endif()
 
 # fpga_emulator: the device served on a shared-memory file (shm:NAME).
 add_executable(fpga_emulator ${PROJECT_SOURCE_DIR}/src/backends/fpga/fpga_emulator_main.cpp)
 target_link_libraries(fpga_emulator embedded_stereo_backends)
+# The fpga_emulator that the tests start (EMBEDDED_STEREO_FPGA_EMULATOR): the program itself or,
+# in a cross build whose programs run through an emulator here (CMAKE_CROSSCOMPILING_EMULATOR:
+# qemu-aarch64, cmake/toolchain_aarch64.cmake), a script that starts it through the emulator
+# (a test running under qemu-user cannot exec an aarch64 program itself without binfmt_misc).
+set(FPGA_EMULATOR_COMMAND "$<TARGET_FILE:fpga_emulator>")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  set(FPGA_EMULATOR_COMMAND ${EMBEDDED_STEREO_GENERATED_DIR}/fpga_emulator_under_emulator.sh)
+  string(REPLACE ";" "' '" _emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
+  file(GENERATE OUTPUT ${FPGA_EMULATOR_COMMAND}
+       CONTENT "#!/bin/sh\nexec '${_emulator}' '$<TARGET_FILE:fpga_emulator>' \"$@\"\n"
+       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+endif()
 
 # capture: camera sources without ROS (V4L2 devices, side-by-side frames, image files and
 # video, the FPGA's camera interfaces), their decoding and the pairing of left and right

@@ -19,7 +19,7 @@ set_target_properties(embedded_stereo_test_support PROPERTIES LINKER_LANGUAGE CX
 target_compile_definitions(embedded_stereo_test_support PUBLIC
   EMBEDDED_STEREO_SHARED_DATA="${EMBEDDED_STEREO_REAL_SOURCE_DIR}/../shared/data"
   EMBEDDED_STEREO_SOURCE_DIR="${EMBEDDED_STEREO_REAL_SOURCE_DIR}"
-  EMBEDDED_STEREO_FPGA_EMULATOR="$<TARGET_FILE:fpga_emulator>"
+  EMBEDDED_STEREO_FPGA_EMULATOR="${FPGA_EMULATOR_COMMAND}"
                 EMBEDDED_STEREO_FPGA_VERILOG_INCLUDE="${FPGA_INTERFACE_VERILOG}")
 target_link_libraries(embedded_stereo_test_support embedded_stereo_backends embedded_stereo_capture ${OpenCV_LIBRARIES})
 foreach(layer core backends capture)

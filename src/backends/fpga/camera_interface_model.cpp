@@ -57,8 +57,6 @@ void CameraInterfaceModel::fail(uint16_t code, int* interrupts) {
 bool CameraInterfaceModel::onControl() {
   const uint16_t control = memory_.read(reg::CAMERA_CONTROL);
   int interrupts = 0;
-  // The command bits are taken; IRQ_ENABLE stays as written.
-  memory_.write(reg::CAMERA_CONTROL, control & bits::CAMERA_CONTROL_IRQ_ENABLE);
   if (control & bits::CAMERA_CONTROL_LATCH_CLOCK) memory_.write32(reg::CAMERA_CLOCK_LO, static_cast<uint32_t>(now_));
   if (control & bits::CAMERA_CONTROL_RELEASE_0) setStatus(0, bits::CAMERA_STATUS_READY_0);
   if (control & bits::CAMERA_CONTROL_RELEASE_1) setStatus(0, bits::CAMERA_STATUS_READY_1);
@@ -90,6 +88,12 @@ bool CameraInterfaceModel::onControl() {
       setStatus(bits::CAMERA_STATUS_RUNNING, bits::CAMERA_STATUS_ERROR | bits::CAMERA_STATUS_ERROR_CODE);
     }
   }
+  // The command bits are taken last, once STATUS, the latched clock and the released buffers
+  // show the command's effect (the driver reads them as soon as it sees the bits clear: with
+  // the bits taken first, a host quicker than the device, as under qemu, read STATUS before
+  // START had set RUNNING). IRQ_ENABLE stays as written.
+  deviceBarrier();
+  memory_.write(reg::CAMERA_CONTROL, control & bits::CAMERA_CONTROL_IRQ_ENABLE);
   deviceBarrier();
   return interrupts > 0;
 }

@@ -12,7 +12,7 @@
 namespace embedded_stereo {
 namespace {
 
-bool cpuHasAvx2() {
+[[maybe_unused]] bool cpuHasAvx2() {  // used where the AVX2 kernel is built (x86-64)
 #if defined(EMBEDDED_STEREO_HAVE_AVX2_KERNEL) && (defined(__GNUC__) || defined(__clang__))
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #else

@@ -23,6 +23,7 @@
 namespace embedded_stereo {
 namespace {
 
+#if defined(__x86_64__)  // the helpers of the x86-64 check (unused, and warned about, elsewhere)
 // Beyond SSE2, without a "v" (VEX) form: SSE3, SSSE3, SSE4.1, SSE4.2, POPCNT, LZCNT, BMI1/2.
 const std::set<std::string>& beyondBaseline() {
   static const std::set<std::string> names{
@@ -60,6 +61,7 @@ bool functionHeader(const std::string& line, std::string* name) {
   *name = line.substr(open + 2, line.size() - open - 4);
   return true;
 }
+#endif
 
 TEST(SimdKernels, NoCodeBeyondTheBaselineOutsideTheAvx2Kernels) {
 #if !defined(__x86_64__)
