@@ -13,7 +13,9 @@
 #   5. runs under qemu-aarch64 (qemu-user, `-L sysroot`: no binfmt_misc, no chroot) every gtest
 #      of test/{core,backends,capture,ros,tools} (none needs a ROS master; the rostests do and
 #      stay x86-only) but those of X86_ONLY below, one after the other, each with a time limit.
-#      The FPGA tests start fpga_emulator through qemu too (cmake/core_libraries.cmake).
+#      The FPGA tests start fpga_emulator through qemu too (cmake/core_libraries.cmake);
+#   6. runs stereo_match on both architectures for every preset and the FPGA model device: the
+#      .pfm files must be byte-identical (one case each).
 # Counts the cases of the result files (.build_arm64/test_results, or
 # $EMBEDDED_STEREO_ARM64_RESULTS), prints each failure, then "test_arm64: N skipped" and, last,
 # "N passed, N failed". Exits non-zero if a case failed, the build failed or nothing ran.
@@ -153,6 +155,64 @@ for t in "${TESTS[@]}"; do
   fi
 done
 echo "test_arm64: ran ${ran} gtest binaries under qemu-aarch64 ($(elapsed) in all)"
+
+# ---- 6. stereo_match: the same bytes as on x86-64 -------------------------------------------
+# The aarch64 stereo_match under qemu and the native x86-64 one (the workspace scripts/test.sh
+# builds; built here if missing) match the same pair (Debian's Aloe pair at half size, 640x552,
+# written once as PNG so both read the same pixels) with every preset of config/ and with the FPGA
+# backend's model device; each .pfm must be byte-identical (one case each).
+NATIVE_WS="${EMBEDDED_STEREO_WS:-$REPO/.build_ws}"
+NATIVE_MATCH="$NATIVE_WS/devel/lib/embedded_stereo/stereo_match"
+PAIR="$OUT/same_bytes"
+rm -rf "$PAIR"
+mkdir -p "$PAIR"
+if [[ ! -x "$NATIVE_MATCH" ]]; then
+  echo "test_arm64: building the native stereo_match ($NATIVE_WS)"
+  EMBEDDED_STEREO_WS="$NATIVE_WS" bash "$REPO/scripts/build.sh" stereo_match </dev/null > "$LOGS/native_build.log" 2>&1 || true
+fi
+/usr/bin/python3 - "$PAIR" <<'PYTHON' || true
+import sys
+import cv2
+data = "/usr/share/doc/opencv-doc/examples/data/aloe"
+for side in ("L", "R"):
+    image = cv2.imread(data + side + ".jpg", cv2.IMREAD_COLOR)
+    if image is not None:
+        half = cv2.resize(image, None, fx=0.5, fy=0.5, interpolation=cv2.INTER_AREA)
+        cv2.imwrite(f"{sys.argv[1]}/{side}.png", half[:552, :640])  # the FPGA's rows hold 640 pixels
+PYTHON
+same_cases=""
+same_case() {  # same_case NAME ARGS...: one case, the two .pfm files compared byte by byte
+  local name="$1" problem=""
+  shift
+  if [[ ! -x "$NATIVE_MATCH" ]]; then
+    problem="no native stereo_match ($NATIVE_MATCH; see $LOGS/native_build.log)"
+  elif [[ ! -f "$PAIR/L.png" ]]; then
+    problem="no Aloe pair (opencv-doc's aloeL.jpg / aloeR.jpg)"
+  elif ! "$NATIVE_MATCH" --left "$PAIR/L.png" --right "$PAIR/R.png" --output "$PAIR/$name.x86_64.pfm" "$@" \
+         </dev/null > "$LOGS/same_$name.x86_64.log" 2>&1; then
+    problem="x86-64 stereo_match failed: $(tail -2 "$LOGS/same_$name.x86_64.log" | tr '\n' ' ')"
+  elif ! timeout 300 "${QEMU[@]}" "$BIN/stereo_match" --left "$PAIR/L.png" --right "$PAIR/R.png" \
+         --output "$PAIR/$name.aarch64.pfm" "$@" </dev/null > "$LOGS/same_$name.aarch64.log" 2>&1; then
+    problem="aarch64 stereo_match failed: $(tail -2 "$LOGS/same_$name.aarch64.log" | tr '\n' ' ')"
+  elif ! cmp -s "$PAIR/$name.x86_64.pfm" "$PAIR/$name.aarch64.pfm"; then
+    problem="the .pfm files differ: $(cmp "$PAIR/$name.x86_64.pfm" "$PAIR/$name.aarch64.pfm" 2>&1 | head -1)"
+  fi
+  if [[ -z "$problem" ]]; then
+    echo "ok   stereo_match $name: x86-64 and aarch64 .pfm byte-identical ($(stat -c %s "$PAIR/$name.aarch64.pfm") bytes)"
+    same_cases+="<testcase classname=\"arm64.same_bytes\" name=\"$name\"/>"
+  else
+    echo "FAILED arm64 stereo_match $name: $problem"
+    same_cases+="<testcase classname=\"arm64.same_bytes\" name=\"$name\"><failure message=\"$(printf '%s' "$problem" | xml_escape)\"/></testcase>"
+  fi
+}
+for config in "$REPO"/config/*.yaml; do
+  preset="$(basename "$config" .yaml)"
+  [[ "$preset" == affine_* ]] && continue  # an affine correction, not a matcher preset
+  same_case "$preset" --config "$config"
+done
+same_case fpga_model --backend embedded_stereo/fpga --device model --fallback none
+echo "<?xml version=\"1.0\"?><testsuite name=\"arm64.same_bytes\">$same_cases</testsuite>" > "$RESULTS/arm64_same_bytes.xml"
+echo "test_arm64: stereo_match compared on both architectures ($(elapsed) in all)"
 
 # ---- results -------------------------------------------------------------------------------
 echo "== arm64: results ($RESULTS)"
