@@ -9,15 +9,56 @@
 # /var/cache/embedded_stereo, or <repo>/.build_arm64/cache where that is not writable), in a
 # folder named after the hash of PACKAGES and the fix-ups below: a clone reuses it, and a
 # change of the list makes a new one (older ones are removed). About 2 minutes and 1.6 GB.
-# EMBEDDED_STEREO_ARM64_MIRROR and EMBEDDED_STEREO_ARM64_SECURITY_MIRROR change the mirrors.
+# The packages come from the mirrors of this machine's apt sources;
+# EMBEDDED_STEREO_ARM64_MIRROR and EMBEDDED_STEREO_ARM64_SECURITY_MIRROR name others.
 set -euo pipefail
 export PATH=/usr/bin:/usr/sbin:/bin:/sbin:$PATH
 export DEBIAN_FRONTEND=noninteractive
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 OUT="$REPO/.build_arm64"
-MIRROR="${EMBEDDED_STEREO_ARM64_MIRROR:-http://deb.debian.org/debian}"
-SECURITY_MIRROR="${EMBEDDED_STEREO_ARM64_SECURITY_MIRROR:-http://deb.debian.org/debian-security}"
+# The mirrors: this machine's own apt sources (the Debian archive and its security archive,
+# the suites bookworm and bookworm-security), unless the environment names others.
+apt_source() {  # apt_source SUITE: the first URI of the host's apt sources that serves SUITE
+  /usr/bin/python3 - "$1" <<'PYTHON'
+import glob
+import sys
+
+suite = sys.argv[1]
+# deb822 files: stanzas of "Key: value" lines.
+for path in sorted(glob.glob("/etc/apt/sources.list.d/*.sources")):
+    for stanza in open(path, encoding="utf-8").read().split("\n\n"):
+        fields = {}
+        for line in stanza.splitlines():
+            if ":" in line and not line.lstrip().startswith("#"):
+                key, value = line.split(":", 1)
+                fields[key.strip()] = value.split()
+        if "deb" in fields.get("Types", []) and suite in fields.get("Suites", []) and fields.get("URIs"):
+            print(fields["URIs"][0])
+            sys.exit(0)
+# One-line sources: deb [options] URI SUITE COMPONENTS...
+for path in ["/etc/apt/sources.list"] + sorted(glob.glob("/etc/apt/sources.list.d/*.list")):
+    try:
+        lines = open(path, encoding="utf-8").read().splitlines()
+    except OSError:
+        continue
+    for line in lines:
+        words = line.split("#", 1)[0].split()
+        if words[:1] == ["deb"]:
+            words = [w for w in words[1:] if not w.startswith("[") and not w.endswith("]")]
+            if len(words) >= 2 and words[1] == suite:
+                print(words[0])
+                sys.exit(0)
+sys.exit(1)
+PYTHON
+}
+MIRROR="${EMBEDDED_STEREO_ARM64_MIRROR:-$(apt_source bookworm || true)}"
+SECURITY_MIRROR="${EMBEDDED_STEREO_ARM64_SECURITY_MIRROR:-$(apt_source bookworm-security || true)}"
+if [[ -z "$MIRROR" || -z "$SECURITY_MIRROR" ]]; then
+  echo "arm64_sysroot: no apt source of Debian 12 (bookworm, bookworm-security) in /etc/apt;" \
+       "set EMBEDDED_STEREO_ARM64_MIRROR and EMBEDDED_STEREO_ARM64_SECURITY_MIRROR"
+  exit 1
+fi
 
 # What the build needs from arm64 (apt adds their dependencies): the -dev packages of
 # CMakeLists.txt's find_package()s, as scripts/install_deps.sh lists them for amd64, and the C
