@@ -122,12 +122,15 @@ bool fitResidualSurface(const std::vector<FeatureMatch>& matches, const std::vec
   std::vector<char> use = inliers;
   Vector6 c = Vector6::Zero();
   Matrix6 ata_inverse = Matrix6::Zero();
+  Matrix6 ata;
+  Vector6 atb;
   int count = 0;
   // kSurfaceRounds fits, each on the matches the previous one selected; the last one on the
-  // final selection (so that the statistics below describe exactly the matches fitted).
+  // final selection (so that the statistics below describe exactly the matches fitted: its
+  // A^T A and A^T r are the jackknife's totals).
   for (int round = 0; round <= kSurfaceRounds; ++round) {
-    Matrix6 ata = Matrix6::Zero();
-    Vector6 atb = Vector6::Zero();
+    ata = Matrix6::Zero();
+    atb = Vector6::Zero();
     count = 0;
     for (int i = 0; i < n; ++i) {
       if (!use[i]) continue;
@@ -156,8 +159,6 @@ bool fitResidualSurface(const std::vector<FeatureMatch>& matches, const std::vec
   std::vector<Matrix6> cell_ata(grid_cells, Matrix6::Zero());
   std::vector<Vector6> cell_atb(grid_cells, Vector6::Zero());
   std::vector<int> cell_count(grid_cells, 0);
-  Matrix6 ata = Matrix6::Zero();
-  Vector6 atb = Vector6::Zero();
   double squares = 0;
   for (int i = 0; i < n; ++i) {
     if (!use[i]) continue;
@@ -166,11 +167,8 @@ bool fitResidualSurface(const std::vector<FeatureMatch>& matches, const std::vec
     const int gx = std::min(kCellGrid - 1, std::max(0, static_cast<int>(matches[i].left.x * kCellGrid / size.width)));
     const int gy = std::min(kCellGrid - 1, std::max(0, static_cast<int>(matches[i].left.y * kCellGrid / size.height)));
     const int g = gy * kCellGrid + gx;
-    const Matrix6 outer = row(i) * row(i).transpose();
-    cell_ata[g] += outer;
+    cell_ata[g] += row(i) * row(i).transpose();
     cell_atb[g] += row(i) * residual[i];
-    ata += outer;
-    atb += row(i) * residual[i];
     ++cell_count[g];
   }
   const int cells = static_cast<int>(std::count_if(cell_count.begin(), cell_count.end(), [](int k) { return k > 0; }));
@@ -294,13 +292,13 @@ std::string diagnose(const AffineEstimate& e, const AffineEstimationOptions& o) 
   }
   text = "affine correction is NOT sufficient: after the affine fit the vertical residual still changes across the"
          " image by " + counted + ", each at least " + limits;
-  const std::string& name = largest->name;
-  if (name.rfind("scale", 0) == 0) {
+  // By the surface coefficient (surfaceTerms): 2 y, 3 x^2, 4 x*y, 5 y^2.
+  if (largest->index == 2) {
     text += "; mostly growing with y as a focal-length difference does: try fitting the scale (--fit-scale);"
             " if that does not help,";
-  } else if (name.rfind("yaw", 0) == 0) {
+  } else if (largest->index == 4) {
     text += "; mostly growing towards the corners (x*y) as a relative yaw of the cameras does;";
-  } else if (name.rfind("pitch", 0) == 0) {
+  } else if (largest->index == 5) {
     text += "; mostly growing towards the top and bottom (y^2) as a relative pitch of the cameras does;";
   } else {
     text += "; mostly growing towards the left and right (x^2) as a lens difference does;";
