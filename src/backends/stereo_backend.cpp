@@ -4,13 +4,13 @@
 
 namespace embedded_stereo {
 
-std::string IgnoredSettings::describe(const std::string& backend_name) const {
+std::string IgnoredSettings::describe(const StereoBackend& backend) const {
   if (names.empty()) return std::string();
   std::string list;
   for (const std::string& name : names) list += (list.empty() ? "'" : ", '") + name + "'";
   std::string takes;
-  for (const std::string& name : taken) takes += (takes.empty() ? "" : ", ") + name;
-  return "backend '" + backend_name + "' takes no setting " + list + " (it takes " +
+  for (const std::string& name : backend.settingNames()) takes += (takes.empty() ? "" : ", ") + name;
+  return "backend '" + backend.capabilities().name + "' takes no setting " + list + " (it takes " +
          (takes.empty() ? std::string("none") : takes) + "): ignored";
 }
 
@@ -18,7 +18,6 @@ Status StereoBackend::initialize(const BackendSettings& settings, IgnoredSetting
   const std::vector<std::string> taken = settingNames();
   BackendSettings known;
   IgnoredSettings left_out;
-  left_out.taken = taken;
   for (const auto& kv : settings) {
     if (std::find(taken.begin(), taken.end(), kv.first) != taken.end()) {
       known.insert(kv);

@@ -173,7 +173,7 @@ TEST(FpgaFaults, SettingsAreCheckedByName) {
   IgnoredSettings ignored;
   ASSERT_TRUE(fpga.initialize({{"devise", "model"}, {"device", "model"}}, &ignored).ok());
   ASSERT_EQ(ignored.names, std::vector<std::string>{"devise"});
-  EXPECT_EQ(ignored.describe("fpga"),
+  EXPECT_EQ(ignored.describe(fpga),
             "backend 'fpga' takes no setting 'devise' (it takes device, fallback, device_timeout): ignored");
   EXPECT_NE(fpga.initialize({{"fallback", "gpu"}}).message().find("use embedded_stereo/cpu or none"),
             std::string::npos);
@@ -182,10 +182,10 @@ TEST(FpgaFaults, SettingsAreCheckedByName) {
   CpuBackend cpu;
   ASSERT_TRUE(cpu.initialize({{"device", "shm:stereo"}, {"fallback", "none"}}, &ignored).ok());
   EXPECT_EQ(ignored.names, (std::vector<std::string>{"device", "fallback"}));
-  EXPECT_EQ(ignored.describe("cpu"), "backend 'cpu' takes no setting 'device', 'fallback' (it takes none): ignored");
+  EXPECT_EQ(ignored.describe(cpu), "backend 'cpu' takes no setting 'device', 'fallback' (it takes none): ignored");
   ASSERT_TRUE(cpu.initialize({}, &ignored).ok());
   EXPECT_TRUE(ignored.empty());
-  EXPECT_EQ(ignored.describe("cpu"), "");
+  EXPECT_EQ(ignored.describe(cpu), "");
   // The CPU backend still matches after the ignored settings.
   ASSERT_TRUE(cpu.configure(smallOptions()).ok());
   MatchingEvidence evidence;

@@ -44,15 +44,16 @@ struct BackendCapabilities {
 // backend's device, fallback and device_timeout. The CPU backend takes none.
 using BackendSettings = std::map<std::string, std::string>;
 
+class StereoBackend;
+
 // What initialize() made of the settings: the names it left out because the backend does not
-// take them (a parameter file shared between backends names settings of another backend),
-// and the names the backend does take, for the caller's warning.
+// take them (a parameter file shared between backends names settings of another backend).
 struct IgnoredSettings {
   std::vector<std::string> names;  // settings left out, in name order
-  std::vector<std::string> taken;  // every setting this backend takes
   bool empty() const { return names.empty(); }
-  // "backend 'cpu' takes no setting 'device' (it takes none): ignored", "" when none was left out.
-  std::string describe(const std::string& backend_name) const;
+  // The caller's warning, with the settings `backend` does take: "backend 'cpu' takes no
+  // setting 'device' (it takes none): ignored"; "" when none was left out.
+  std::string describe(const StereoBackend& backend) const;
 };
 
 // A backend's health for diagnostics: level, a one-line summary and named values.

@@ -147,7 +147,7 @@ void DisparityNodelet::loadBackend(const std::string& name) {
     const Status initialized = backend_->initialize(settings, &ignored);
     if (!ignored.empty()) {
       NODELET_WARN_THROTTLE(10.0, "matching backend '%s': %s", name.c_str(),
-                            ignored.describe(backend_->capabilities().name).c_str());
+                            ignored.describe(*backend_).c_str());
     }
     if (!initialized.ok()) {
       NODELET_ERROR("matching backend '%s' refused its settings: %s. No disparity will be published.",
