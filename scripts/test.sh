@@ -71,42 +71,4 @@ if [[ "${EMBEDDED_STEREO_NETS:-1}" != 0 ]]; then
 fi
 
 echo "== results ($RESULTS)"
-/usr/bin/python3 - "$RESULTS" "$run_status" <<'PYTHON'
-import glob
-import os
-import sys
-import xml.etree.ElementTree as ET
-
-results, run_status = sys.argv[1], int(sys.argv[2])
-passed = failed = skipped = 0
-files = sorted(glob.glob(os.path.join(results, "**", "*.xml"), recursive=True))
-# gtest-*.xml: one per gtest binary. A rostest leaves rosunit-*.xml (the cases of its test
-# node) and rostest-*.xml (one case per <test> of the launch file: did the node run and pass),
-# so each rostest counts its node's cases plus one.
-for path in files:
-    name = os.path.relpath(path, results)
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as error:
-        failed += 1
-        print(f"FAILED {name}: unreadable result file ({error})")
-        continue
-    for case in root.iter("testcase"):
-        case_name = f"{case.get('classname', '')}.{case.get('name', '')}".strip(".")
-        problems = case.findall("failure") + case.findall("error")
-        if problems:
-            failed += 1
-            text = (problems[0].get("message") or "") + "\n" + (problems[0].text or "")
-            print(f"FAILED {name}: {case_name}\n    " + text.strip()[:3000].replace("\n", "\n    "))
-        elif (case.find("skipped") is not None or case.get("status") == "notrun"
-              or case.get("result") == "skipped"):
-            skipped += 1
-        else:
-            passed += 1
-print(f"{len(files)} result files")
-if run_status != 0 and failed == 0:
-    failed += 1
-    print("FAILED catkin_make run_tests itself (see above)")
-print(f"{passed} passed, {failed} failed, {skipped} skipped")
-sys.exit(1 if failed or passed == 0 else 0)
-PYTHON
+/usr/bin/python3 "$REPO/scripts/count_results.py" "$RESULTS" --run-status "$run_status"

@@ -216,40 +216,4 @@ echo "test_arm64: stereo_match compared on both architectures ($(elapsed) in all
 
 # ---- results -------------------------------------------------------------------------------
 echo "== arm64: results ($RESULTS)"
-/usr/bin/python3 - "$RESULTS" <<'PYTHON'
-import glob
-import os
-import sys
-import xml.etree.ElementTree as ET
-
-results = sys.argv[1]
-passed = failed = skipped = 0
-files = sorted(glob.glob(os.path.join(results, "*.xml")))
-for path in files:
-    name = os.path.basename(path)
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as error:
-        failed += 1
-        print(f"FAILED {name}: unreadable result file ({error})")
-        continue
-    for case in root.iter("testcase"):
-        case_name = f"{case.get('classname', '')}.{case.get('name', '')}".strip(".")
-        problems = case.findall("failure") + case.findall("error")
-        if problems:
-            failed += 1
-            text = (problems[0].get("message") or "") + "\n" + (problems[0].text or "")
-            print(f"FAILED arm64 {name}: {case_name}\n    " + text.strip()[:3000].replace("\n", "\n    "))
-        elif (case.find("skipped") is not None or case.get("status") == "notrun"
-              or case.get("result") == "skipped"):
-            skipped += 1
-            message = case.find("skipped")
-            reason = (message.get("message") or "").strip() if message is not None else ""
-            print(f"skipped arm64 {case_name}" + (f": {reason[:200]}" if reason else ""))
-        else:
-            passed += 1
-print(f"{len(files)} result files")
-print(f"test_arm64: {skipped} skipped")
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed or passed == 0 else 0)
-PYTHON
+/usr/bin/python3 "$REPO/scripts/count_results.py" "$RESULTS" --label arm64 --show-skipped --skipped-line test_arm64
