@@ -58,6 +58,9 @@
   <test_depend>x11-utils</test_depend>
   <!-- objdump: test/core/simd/kernel_isolation_test.cpp -->
   <test_depend>binutils</test_depend>
+  <!-- benchmark/pipeline_benchmark.sh compares the pipeline with stereo_image_proc (a benchmark
+       dependency only: nothing at run time needs it) -->
+  <test_depend>stereo_image_proc</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

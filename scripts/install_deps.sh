@@ -32,6 +32,9 @@ PACKAGES=(
   # tests: depth_image_proc's point_cloud_xyz on our depth (synthetic_verged rostest); rviz
   # under Xvfb with imagemagick's import and xwininfo (test/rviz/rviz_cloud_check.sh)
   libdepth-image-proc-dev rviz imagemagick x11-utils
+  # benchmark/pipeline_benchmark.sh: Debian's stereo_image_proc, what the pipeline is held against
+  # (the node, and the -dev package for its nodelet plugins and launch file)
+  ros-stereo-image-proc libstereo-image-proc-dev
 )
 
 missing=()

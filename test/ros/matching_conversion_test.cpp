@@ -80,6 +80,50 @@ TEST(MatchingConversion, RoundTripWithOptionalPlanes) {
   expectRoundTrip(evidence);
 }
 
+// A backend computing into the message's planes (matchIntoMessage): the planes are the
+// message's own buffers, nothing is copied, and the message equals the one the copying path
+// makes, optional planes included; a plane the backend made anew is still copied in.
+TEST(MatchingConversion, MatchingIntoTheMessageGivesTheSameMessage) {
+  for (const bool optional : {false, true}) {
+    const cv::Mat left = testing_support::randomImage(21, 37, CV_8UC1, 3);
+    const cv::Mat right = testing_support::randomImage(21, 37, CV_8UC1, 4);
+    CpuBackend backend;
+    MatcherOptions options;
+    options.window_size = 5;
+    options.disparity_range = 9;
+    EvidenceRequest request;
+    request.small_window = request.texture = optional;
+    ASSERT_TRUE(backend.configure(options, request).ok());
+    auto pair = test_fixtures::stereoPair(37, 21, 300, 300, 18, 17, 10, 0.1);
+    std_msgs::Header header;
+    header.stamp = ros::Time(3, 4);
+
+    MatchingEvidence copied_evidence;
+    ASSERT_TRUE(backend.compute(left, right, &copied_evidence).ok());
+    Matching copied;
+    toMatchingMessage(copied_evidence, header, pair.left, pair.right, 1.0f, &copied);
+
+    Matching direct;
+    MatchingEvidence evidence;
+    matchIntoMessage(21, 37, request, &direct, &evidence);
+    const uint8_t* best_cost_buffer = direct.best_cost.data.data();
+    ASSERT_TRUE(backend.compute(left, right, &evidence).ok());
+    EXPECT_EQ(evidence.best_cost.data, best_cost_buffer) << "the backend did not compute into the message";
+    if (optional) EXPECT_EQ(evidence.texture.data, direct.texture.data.data());
+    toMatchingMessage(evidence, header, pair.left, pair.right, 1.0f, &direct);
+    EXPECT_EQ(direct.best_cost.data.data(), best_cost_buffer);
+    EXPECT_TRUE(direct == copied) << "optional planes " << optional;
+
+    // A plane replaced by one of the backend's own buffers is copied into the message.
+    evidence.second_cost = copied_evidence.second_cost.clone();
+    evidence.second_cost.at<int32_t>(5, 7) += 1;
+    toMatchingMessage(evidence, header, pair.left, pair.right, 1.0f, &direct);
+    MatchingEvidence back;
+    ASSERT_TRUE(viewMatchingMessage(direct, &back).ok());
+    EXPECT_TRUE(samePlane(back.second_cost, evidence.second_cost));
+  }
+}
+
 TEST(MatchingConversion, MissingOptionalPlanesAreEmptyImages) {
   Matching message;
   toMatchingMessage(realEvidence(false), {}, {}, {}, 0.0f, &message);

@@ -22,6 +22,7 @@
 set -uo pipefail
 export PATH=/usr/bin:$PATH
 export ROS_HOSTNAME="${ROS_HOSTNAME:-localhost}"
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/scripts/rectified_calibration.sh"
 
 RESULTS="$(realpath -m "${1:?usage: rviz_cloud_check.sh RESULTS_DIR}")"
 THRESHOLD="${RVIZ_CHECK_THRESHOLD:-0.30}"
@@ -134,7 +135,7 @@ fi
 DATA="$WORK/data"
 mkdir -p "$DATA"
 prepare() {
-  local i side tx
+  local i side
   for side in L R; do
     convert "$ALOE/aloe$side.jpg" -resize 50% -crop 640x552+0+0 +repage "$DATA/$side.png" || return 1
   done
@@ -142,20 +143,7 @@ prepare() {
     cp "$DATA/L.png" "$(printf '%s/left%04d.png' "$DATA" "$i")" &&
       cp "$DATA/R.png" "$(printf '%s/right%04d.png' "$DATA" "$i")" || return 1
   done
-  for side in left right; do
-    tx=0
-    [[ $side == right ]] && tx=-50
-    cat > "$DATA/$side.yaml" <<YAML
-image_width: 640
-image_height: 552
-camera_name: $side
-camera_matrix: {rows: 3, cols: 3, data: [500, 0, 319.5, 0, 500, 275.5, 0, 0, 1]}
-distortion_model: plumb_bob
-distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
-rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}
-projection_matrix: {rows: 3, cols: 4, data: [500, 0, 319.5, $tx, 0, 500, 275.5, 0, 0, 0, 1, 0]}
-YAML
-  done
+  write_rectified_calibration "$DATA" 640 552 500 0.1 || return 1
   local pairs=()
   for ((i = 0; i < 6; i++)); do
     pairs+=(--left "$(printf '%s/left%04d.png' "$DATA" "$i")" --right "$(printf '%s/right%04d.png' "$DATA" "$i")")

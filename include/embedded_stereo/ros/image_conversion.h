@@ -42,6 +42,13 @@ Status viewImage(const sensor_msgs::Image& image, cv::Mat* view, PixelEncoding* 
 Status viewImageAs(const sensor_msgs::Image& image, const std::string& encoding, int cv_type,
                    bool allow_empty, const std::string& what, cv::Mat* view);
 
+// Sizes `image` for a rows x cols image of `cv_type` in `encoding` (rows packed, step = cols *
+// element size, this machine's byte order), sets its header, and returns a view of its data to
+// write the pixels into. A message that already had that size (one from a MessagePool) keeps
+// its buffer: nothing is allocated or cleared.
+cv::Mat imageMessageView(int rows, int cols, int cv_type, const std::string& encoding,
+                         const std_msgs::Header& header, sensor_msgs::Image* image);
+
 // Copies `mat` (any type, continuous or not) into `image` with the given encoding and header;
 // step = cols * element size. An empty Mat gives an empty image (width = height = 0).
 void toImageMessage(const cv::Mat& mat, const std::string& encoding,

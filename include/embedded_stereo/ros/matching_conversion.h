@@ -11,8 +11,16 @@
 
 namespace embedded_stereo {
 
-// Fills `message` from `evidence` (planes copied; optional planes empty when not computed),
-// with the header, the calibration of the pair and the backend's compute time (ms).
+// Sizes the planes of `message` for a rows x cols pair (the mandatory ones, and the optional ones
+// `request` asks for; the others empty) and points `evidence`'s planes at them, so that a backend
+// computes straight into the message (MatchingEvidence::create keeps planes of the right size).
+// Every plane of `evidence` is set anew: none keeps a view of an earlier message.
+void matchIntoMessage(int rows, int cols, const EvidenceRequest& request, Matching* message,
+                      MatchingEvidence* evidence);
+
+// Fills `message` from `evidence`, with the header, the calibration of the pair and the
+// backend's compute time (ms). A plane that already is the message's (matchIntoMessage) is not
+// copied; any other is (optional planes empty when not computed).
 void toMatchingMessage(const MatchingEvidence& evidence, const std_msgs::Header& header,
                        const sensor_msgs::CameraInfo& left_info,
                        const sensor_msgs::CameraInfo& right_info, float compute_time_ms,

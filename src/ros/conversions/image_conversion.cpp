@@ -79,19 +79,24 @@ Status viewImageAs(const sensor_msgs::Image& image, const std::string& encoding,
   return makeView(image, cv_type, what, view);
 }
 
-void toImageMessage(const cv::Mat& mat, const std::string& encoding,
-                    const std_msgs::Header& header, sensor_msgs::Image* image) {
+cv::Mat imageMessageView(int rows, int cols, int cv_type, const std::string& encoding,
+                         const std_msgs::Header& header, sensor_msgs::Image* image) {
   image->header = header;
   image->encoding = encoding;
   image->is_bigendian = hostIsBigEndian() ? 1 : 0;
-  image->height = static_cast<uint32_t>(mat.rows);
-  image->width = static_cast<uint32_t>(mat.cols);
-  const size_t row_bytes = static_cast<size_t>(mat.cols) * mat.elemSize();
+  image->height = static_cast<uint32_t>(rows);
+  image->width = static_cast<uint32_t>(cols);
+  const size_t row_bytes = static_cast<size_t>(cols) * CV_ELEM_SIZE(cv_type);
   image->step = static_cast<uint32_t>(row_bytes);
-  image->data.resize(row_bytes * mat.rows);
-  for (int y = 0; y < mat.rows; ++y) {
-    std::memcpy(image->data.data() + y * row_bytes, mat.ptr(y), row_bytes);
-  }
+  image->data.resize(row_bytes * rows);
+  if (rows == 0 || cols == 0) return cv::Mat();
+  return cv::Mat(rows, cols, cv_type, image->data.data(), row_bytes);
+}
+
+void toImageMessage(const cv::Mat& mat, const std::string& encoding,
+                    const std_msgs::Header& header, sensor_msgs::Image* image) {
+  cv::Mat view = imageMessageView(mat.rows, mat.cols, mat.type(), encoding, header, image);
+  if (!view.empty()) mat.copyTo(view);
 }
 
 }  // namespace embedded_stereo

@@ -32,7 +32,30 @@ const PlaneLayout kPlanes[] = {
     {"texture", &Matching::texture, &MatchingEvidence::texture, "32FC1", CV_32FC1, true},
 };
 
+bool wanted(const PlaneLayout& plane, const EvidenceRequest& request) {
+  if (!plane.optional) return true;
+  return plane.evidence_plane == &MatchingEvidence::small_window_disparity ? request.small_window
+                                                                            : request.texture;
+}
+
+// Whether `mat` is exactly the pixels of `image` (a view matchIntoMessage made).
+bool viewsImage(const cv::Mat& mat, int cv_type, const sensor_msgs::Image& image) {
+  return !mat.empty() && mat.type() == cv_type && mat.data == image.data.data() &&
+         static_cast<uint32_t>(mat.rows) == image.height && static_cast<uint32_t>(mat.cols) == image.width &&
+         mat.step[0] == image.step;
+}
+
 }  // namespace
+
+void matchIntoMessage(int rows, int cols, const EvidenceRequest& request, Matching* message,
+                      MatchingEvidence* evidence) {
+  for (const PlaneLayout& plane : kPlanes) {
+    const bool sized = wanted(plane, request);
+    evidence->*(plane.evidence_plane) =
+        imageMessageView(sized ? rows : 0, sized ? cols : 0, plane.cv_type, plane.encoding, message->header,
+                         &(message->*(plane.message_plane)));
+  }
+}
 
 void toMatchingMessage(const MatchingEvidence& evidence, const std_msgs::Header& header,
                        const sensor_msgs::CameraInfo& left_info,
@@ -40,8 +63,14 @@ void toMatchingMessage(const MatchingEvidence& evidence, const std_msgs::Header&
                        Matching* message) {
   message->header = header;
   for (const PlaneLayout& plane : kPlanes) {
-    toImageMessage(evidence.*(plane.evidence_plane), plane.encoding, header,
-                   &(message->*(plane.message_plane)));
+    const cv::Mat& mat = evidence.*(plane.evidence_plane);
+    sensor_msgs::Image& image = message->*(plane.message_plane);
+    if (viewsImage(mat, plane.cv_type, image)) {
+      image.header = header;
+      image.encoding = plane.encoding;
+    } else {
+      toImageMessage(mat, plane.encoding, header, &image);
+    }
   }
   message->subpixel_scale = kSubpixelScale;
   message->min_disparity = evidence.min_disparity;

@@ -30,6 +30,7 @@
 #include "capture_parameters.h"
 #include "embedded_stereo/capture/stereo_source_factory.h"
 #include "embedded_stereo/ros/image_conversion.h"
+#include "embedded_stereo/ros/message_pool.h"
 
 namespace embedded_stereo {
 
@@ -44,6 +45,7 @@ class CaptureNodelet : public nodelet::Nodelet {
     std::string side, frame_id;
     image_transport::CameraPublisher publisher;
     std::unique_ptr<camera_info_manager::CameraInfoManager> info_manager;
+    MessagePool<sensor_msgs::Image> image_pool;  // the frames, copied into reused messages
   };
 
   void onInit() override;
@@ -278,9 +280,9 @@ void CaptureNodelet::publish(const StereoFrame& frame) {
     header.stamp = stamp;
     header.frame_id = camera.frame_id;
     header.seq = uint32_t(frame.sequence);
-    auto image = boost::make_shared<sensor_msgs::Image>();
-    toImageMessage(*views[i], frame.encoding, header, image.get());  // one copy, row by row
-    camera.publisher.publish(image, cameraInfo(camera, *views[i], header));
+    const boost::shared_ptr<sensor_msgs::Image> image = camera.image_pool.take();
+    toImageMessage(*views[i], frame.encoding, header, image.get());  // one copy
+    camera.publisher.publish(sensor_msgs::ImageConstPtr(image), cameraInfo(camera, *views[i], header));
   }
 }
 

@@ -21,11 +21,13 @@
 #include "embedded_stereo/ros/disparity_image_conversion.h"
 #include "embedded_stereo/ros/image_conversion.h"
 #include "embedded_stereo/ros/matching_conversion.h"
+#include "embedded_stereo/ros/message_pool.h"
 #include "embedded_stereo/ros/statistics_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "config_guard.h"
 #include "max_image_pixels.h"
 #include "nodelet_diagnostics.h"
+#include "output_queue.h"
 
 namespace embedded_stereo {
 
@@ -70,6 +72,9 @@ class ConfidenceFilterNodelet : public nodelet::Nodelet {
   // Per-frame buffers, reused.
   cv::Mat disparity_, confidence_;
   ConfidenceStatistics statistics_;
+  // The messages published every frame, written in place.
+  MessagePool<stereo_msgs::DisparityImage> disparity_pool_;
+  MessagePool<sensor_msgs::Image> confidence_pool_;
   NodeletDiagnostics diagnostics_;
 };
 
@@ -86,7 +91,7 @@ void ConfidenceFilterNodelet::onInit() {
 
   ros::SubscriberStatusCallback connect_cb = boost::bind(&ConfidenceFilterNodelet::connectCb, this);
   std::lock_guard<std::mutex> lock(connect_mutex_);
-  disparity_pub_ = nh.advertise<stereo_msgs::DisparityImage>("disparity", 1, connect_cb, connect_cb);
+  disparity_pub_ = nh.advertise<stereo_msgs::DisparityImage>("disparity", kOutputQueue, connect_cb, connect_cb);
   confidence_pub_ = nh.advertise<sensor_msgs::Image>("confidence", 1, connect_cb, connect_cb);
   statistics_pub_ = nh.advertise<FrameStatistics>("statistics", 1, connect_cb, connect_cb);
 }
@@ -145,15 +150,15 @@ void ConfidenceFilterNodelet::matchingCb(const MatchingConstPtr& matching) {
   diagnostics_.computeTime(filter_ms);
 
   if (disparity_pub_.getNumSubscribers() > 0) {
-    auto disparity = boost::make_shared<stereo_msgs::DisparityImage>();
+    const boost::shared_ptr<stereo_msgs::DisparityImage> disparity = disparity_pool_.take();
     DisparityRange range{evidence.min_disparity, evidence.disparity_range, evidence.subpixel};
     status = toDisparityImage(disparity_, geometry, range, matching->header, disparity.get());
-    if (status) disparity_pub_.publish(disparity);
+    if (status) disparity_pub_.publish(stereo_msgs::DisparityImageConstPtr(disparity));
   }
   if (confidence_pub_.getNumSubscribers() > 0) {
-    auto confidence = boost::make_shared<sensor_msgs::Image>();
+    const boost::shared_ptr<sensor_msgs::Image> confidence = confidence_pool_.take();
     toImageMessage(confidence_, "32FC1", matching->header, confidence.get());
-    confidence_pub_.publish(confidence);
+    confidence_pub_.publish(sensor_msgs::ImageConstPtr(confidence));
   }
   if (statistics_pub_.getNumSubscribers() > 0) {
     auto statistics = boost::make_shared<FrameStatistics>();

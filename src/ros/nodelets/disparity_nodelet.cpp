@@ -26,6 +26,7 @@
 #include "embedded_stereo/ros/disparity_image_conversion.h"
 #include "embedded_stereo/ros/image_conversion.h"
 #include "embedded_stereo/ros/matching_conversion.h"
+#include "embedded_stereo/ros/message_pool.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "config_guard.h"
 #include "input_sync.h"
@@ -74,9 +75,16 @@ class DisparityNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<DisparityConfig>> config_server_;
   ConfigGuard<DisparityConfig> config_guard_;
 
-  // Per-frame buffers, reused; never views of a message (it is freed after its frame).
+  // Per-frame buffers, reused; never views of an input message (it is freed after its frame).
   cv::Mat left_grey_buffer_, right_grey_buffer_, float_disparity_;
+  // The backend's output. With a subscriber on `matching`, its planes view the planes of the
+  // Matching message about to be published (matchIntoMessage): the backend computes straight
+  // into it, and they are pointed at the next frame's message before the next match.
   MatchingEvidence evidence_;
+  bool evidence_views_message_ = false;
+  EvidenceRequest request_;  // what the backend was configured to compute
+  MessagePool<Matching> matching_pool_;
+  MessagePool<stereo_msgs::DisparityImage> disparity_pool_;
   NodeletDiagnostics diagnostics_;
 };
 
@@ -207,7 +215,9 @@ void DisparityNodelet::configCb(DisparityConfig& config, uint32_t /*level*/) {
   Status status = toMatcherOptions(config, &options);
   std::lock_guard<std::mutex> lock(backend_mutex_);  // also guards the config state below
   if (status) {
-    if (backend_) status = backend_->configure(options, evidenceRequest(config));
+    const EvidenceRequest request = evidenceRequest(config);
+    if (backend_) status = backend_->configure(options, request);
+    if (status) request_ = request;
   }
   const std::string refusal = config_guard_.update(&config, status, "matching parameters");
   if (!refusal.empty()) NODELET_ERROR_THROTTLE(1.0, "%s", refusal.c_str());
@@ -257,6 +267,16 @@ void DisparityNodelet::imageCb(const ImageConstPtr& left, const CameraInfoConstP
   if (!backend_) return;
   if (!config_guard_.valid()) return reject("matching parameters invalid: " + config_guard_.error());
   const auto start = std::chrono::steady_clock::now();
+  boost::shared_ptr<Matching> matching;
+  if (matching_pub_.getNumSubscribers() > 0) {
+    matching = matching_pool_.take();
+    matchIntoMessage(static_cast<int>(left->height), static_cast<int>(left->width), request_, matching.get(),
+                     &evidence_);
+    evidence_views_message_ = true;
+  } else if (evidence_views_message_) {
+    evidence_ = MatchingEvidence();  // buffers of its own, not a published message's
+    evidence_views_message_ = false;
+  }
   StereoGeometry geometry;
   Status status = match(*left, *left_info, *right, *right_info, &geometry);
   if (!status) {
@@ -270,18 +290,17 @@ void DisparityNodelet::imageCb(const ImageConstPtr& left, const CameraInfoConstP
   if (disparity_pub_.getNumSubscribers() > 0) {
     evidence_.toFloatDisparity(&float_disparity_);
     DisparityRange range{evidence_.min_disparity, evidence_.disparity_range, evidence_.subpixel};
-    auto disparity = boost::make_shared<stereo_msgs::DisparityImage>();
+    const boost::shared_ptr<stereo_msgs::DisparityImage> disparity = disparity_pool_.take();
     status = toDisparityImage(float_disparity_, geometry, range, left->header, disparity.get());
     if (!status) {
       reject(status.message());
       return;
     }
-    disparity_pub_.publish(disparity);
+    disparity_pub_.publish(stereo_msgs::DisparityImageConstPtr(disparity));
   }
-  if (matching_pub_.getNumSubscribers() > 0) {
-    auto matching = boost::make_shared<Matching>();
+  if (matching) {
     toMatchingMessage(evidence_, left->header, *left_info, *right_info, compute_ms, matching.get());
-    matching_pub_.publish(matching);
+    matching_pub_.publish(MatchingConstPtr(matching));
   }
   diagnostics_.outputPublished();
 }

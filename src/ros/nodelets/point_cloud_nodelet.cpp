@@ -29,9 +29,11 @@
 #include "embedded_stereo/ros/depth_conversion.h"
 #include "embedded_stereo/ros/disparity_image_conversion.h"
 #include "embedded_stereo/ros/image_conversion.h"
+#include "embedded_stereo/ros/message_pool.h"
 #include "embedded_stereo/ros/point_cloud_conversion.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "input_sync.h"
+#include "output_queue.h"
 #include "max_image_pixels.h"
 #include "nodelet_diagnostics.h"
 
@@ -79,6 +81,9 @@ class PointCloudNodelet : public nodelet::Nodelet {
     ros::WallTime deadline;
   };
   static constexpr size_t kMaxPendingClouds = 8;
+  // points2 and depth, written in place every frame (clouds waiting in pending_ are held).
+  MessagePool<sensor_msgs::PointCloud2> points_pool_;
+  MessagePool<Image> depth_pool_;
   std::mutex pending_mutex_;
   std::deque<PendingCloud> pending_;
   ros::WallTimer pending_timer_;
@@ -126,7 +131,7 @@ void PointCloudNodelet::onInit() {
 
   ros::SubscriberStatusCallback connect_cb = boost::bind(&PointCloudNodelet::connectCb, this);
   std::lock_guard<std::mutex> lock(connect_mutex_);
-  points_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points2", 1, connect_cb, connect_cb);
+  points_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points2", kOutputQueue, connect_cb, connect_cb);
   image_transport::SubscriberStatusCallback image_connect_cb = boost::bind(&PointCloudNodelet::connectCb, this);
   depth_pub_ = it_->advertiseCamera("depth/image_rect", 1, image_connect_cb, image_connect_cb, connect_cb,
                                     connect_cb);
@@ -177,8 +182,8 @@ void PointCloudNodelet::inputCb(const DisparityImageConstPtr& disparity, const I
   }
   const bool want_points = points_pub_.getNumSubscribers() > 0;
   const bool want_depth = depth_pub_.getNumSubscribers() > 0;
-  auto points = boost::make_shared<sensor_msgs::PointCloud2>();
-  auto depth = boost::make_shared<Image>();
+  const boost::shared_ptr<sensor_msgs::PointCloud2> points = want_points ? points_pool_.take() : nullptr;
+  const boost::shared_ptr<Image> depth = want_depth ? depth_pool_.take() : nullptr;
   auto depth_info = boost::make_shared<CameraInfo>();
   if (status && want_points) {
     status = toPointCloud(disparity_view, colour_view, colour_encoding, geometry, disparity->header,

@@ -15,7 +15,6 @@
 #include <string>
 #include <thread>
 
-#include <cv_bridge/cv_bridge.h>
 #include <dynamic_reconfigure/server.h>
 #include <image_geometry/pinhole_camera_model.h>
 #include <boost/bind/bind.hpp>
@@ -32,6 +31,7 @@
 #include "embedded_stereo/core/rectification/affine_rectifier.h"
 #include "embedded_stereo/ros/affine_camera_info.h"
 #include "embedded_stereo/ros/image_conversion.h"
+#include "embedded_stereo/ros/message_pool.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "config_guard.h"
 #include "max_image_pixels.h"
@@ -57,8 +57,9 @@ class RectifyNodelet : public nodelet::Nodelet {
     image_transport::Publisher rect_pub, colour_pub;
     ros::Publisher info_rect_pub;                  // mode affine: camera_info_rect
     image_geometry::PinholeCameraModel model;
-    cv::Mat grey_buffer;  // colour -> grey conversion, reused; never a view of a message
     cv::Mat estimation_grey;  // grey view offered to the recent pairs (mode affine)
+    // The messages this side publishes, written in place (see MessagePool).
+    MessagePool<Image> rectified_pool, mono_pool;
   };
 
  public:
@@ -370,16 +371,16 @@ Status RectifyNodelet::publish(Camera& camera, const ImageConstPtr& colour) {
     if (encoding == PixelEncoding::kMono8) {
       camera.rect_pub.publish(colour);  // same message, no copy
     } else {
-      cv::Mat grey;
-      status = toGrey(view, encoding, &camera.grey_buffer, &grey);
-      if (!status) return status;
-      cv_bridge::CvImage mono(colour->header, "mono8");
-      if (grey.depth() == CV_16U) {
-        grey.convertTo(mono.image, CV_8U, 1.0 / 256.0);
+      // Grey straight into the message (colour to grey; mono16 scaled to 8 bits).
+      const boost::shared_ptr<Image> mono = camera.mono_pool.take();
+      cv::Mat out = imageMessageView(view.rows, view.cols, CV_8UC1, "mono8", colour->header, mono.get());
+      if (encoding == PixelEncoding::kMono16) {
+        view.convertTo(out, CV_8U, 1.0 / 256.0);
       } else {
-        mono.image = grey;  // toImageMsg() below copies it
+        status = toGrey(view, encoding, &out, &out);
+        if (!status) return status;
       }
-      camera.rect_pub.publish(mono.toImageMsg());
+      camera.rect_pub.publish(ImageConstPtr(mono));
     }
   }
   if (camera.side == "left") diagnostics_.outputPublished();  // the rate of pairs
@@ -407,14 +408,19 @@ void RectifyNodelet::rectify(Camera& camera, const ImageConstPtr& image,
   // K, D, R and P: finite, plausible, and a sane mapping (no garbage from NaN or huge D).
   if (status) status = checkRectificationCalibration(*info, raw.size(), camera.side);
   if (!status) return reject(camera, status.message());
-  auto rectified = boost::make_shared<cv_bridge::CvImage>(image->header, image->encoding);
+  // Remapped straight into the message.
+  const boost::shared_ptr<Image> rectified = camera.rectified_pool.take();
+  cv::Mat out = imageMessageView(raw.rows, raw.cols, raw.type(), image->encoding, image->header, rectified.get());
   try {
     camera.model.fromCameraInfo(*info);
-    camera.model.rectifyImage(raw, rectified->image, interpolation_);
+    camera.model.rectifyImage(raw, out, interpolation_);
   } catch (const std::exception& e) {  // image_geometry::Exception, cv::Exception
     return reject(camera, std::string("rectification failed: ") + e.what());
   }
-  status = publish(camera, rectified->toImageMsg());
+  // (A camera_info whose binning or ROI does not match the image gives a map of another size:
+  // remap then made a buffer of its own.)
+  if (out.data != rectified->data.data()) toImageMessage(out, image->encoding, image->header, rectified.get());
+  status = publish(camera, rectified);
   if (!status) return reject(camera, status.message());
   diagnostics_.computeTime(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
@@ -477,15 +483,8 @@ void RectifyNodelet::affineRectify(Camera& camera, const ImageConstPtr& image,
       if (!status) return reject(camera, "affine correction refused for this image size: " + status.message());
       rectifier_version_ = version;
     }
-    auto rectified = boost::make_shared<Image>();
-    rectified->header = image->header;
-    rectified->encoding = image->encoding;
-    rectified->is_bigendian = 0;
-    rectified->width = image->width;
-    rectified->height = image->height;
-    rectified->step = static_cast<uint32_t>(raw.cols * raw.elemSize());
-    rectified->data.resize(static_cast<size_t>(rectified->step) * rectified->height);
-    cv::Mat out(raw.rows, raw.cols, raw.type(), rectified->data.data(), rectified->step);
+    const boost::shared_ptr<Image> rectified = camera.rectified_pool.take();
+    cv::Mat out = imageMessageView(raw.rows, raw.cols, raw.type(), image->encoding, image->header, rectified.get());
     status = rectifier_.apply(raw, &out);
     if (!status) return reject(camera, "affine rectification failed: " + status.message());
     output = rectified;
