@@ -10,6 +10,7 @@
 # delivered on both outputs. Not a test: it prints a table (targets: ratio <= 0.5, >= 97 % at 30 Hz).
 #   benchmark/pipeline_benchmark.sh [FRAMES]     (default 150 frames, 10 s at 15 Hz)
 #   PERF_DIR=DIR: also records a perf profile of each manager during its playback into DIR.
+#   KEEP_WORK=1: keeps the bag, the counts and every process's log (the path is printed).
 # Needs a built workspace (scripts/build.sh; its devel space is sourced when present) and
 # Debian's ros-stereo-image-proc and libstereo-image-proc-dev (scripts/install_deps.sh installs
 # them).
@@ -71,21 +72,16 @@ cpu_seconds() {
 run() {
   local name=$1 factor=$2
   shift 2
+  # (rosrun execs the manager: the job's pid is the manager's.)
   rosrun nodelet nodelet manager __name:=bench_manager __ns:=/stereo >"$WORK/$name.manager.log" 2>&1 &
-  local manager_job=$!
-  local pid=""
-  for _ in $(seq 50); do
-    pid=$(pgrep -f "__name:=bench_manager" | head -1 || true)
-    [[ -n "$pid" ]] && break
-    sleep 0.1
-  done
-  [[ -n "$pid" ]] || { echo "pipeline_benchmark: the nodelet manager did not start" >&2; exit 1; }
+  local pid=$!
   roslaunch "$@" >"$WORK/$name.launch.log" 2>&1 &
   local launch_job=$!
   /usr/bin/python3 "$REPO/benchmark/count_messages.py" --output "$WORK/$name.counts" \
     /stereo/disparity /stereo/points2 >"$WORK/$name.counter.log" 2>&1 &
   local counter_job=$!
   sleep 8  # nodelets loaded and subscribed, the counter connected
+  [[ -r "/proc/$pid/stat" ]] || { echo "pipeline_benchmark: the nodelet manager ended ($WORK/$name.manager.log)" >&2; exit 1; }
   local before after
   local perf_job=""
   if [[ -n "${PERF_DIR:-}" ]]; then
@@ -102,8 +98,8 @@ run() {
   wait "$counter_job" || true
   kill -INT "$launch_job" 2>/dev/null || true
   wait "$launch_job" 2>/dev/null || true
-  kill -INT "$manager_job" 2>/dev/null || true
-  wait "$manager_job" 2>/dev/null || true
+  kill -INT "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
   local disparity points
   disparity=$(awk '$1 == "/stereo/disparity" { print $2 }' "$WORK/$name.counts")
   points=$(awk '$1 == "/stereo/points2" { print $2 }' "$WORK/$name.counts")

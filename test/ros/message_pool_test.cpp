@@ -17,6 +17,7 @@ using ImagePtr = boost::shared_ptr<sensor_msgs::Image>;
 TEST(MessagePool, GivesAMessageBackOnlyWhenNobodyHoldsIt) {
   Pool pool(4);
   ImagePtr first = pool.take();
+  const sensor_msgs::Image* first_address = first.get();
   sensor_msgs::ImageConstPtr held = first;  // a subscriber holds it
   first.reset();
   ImagePtr second = pool.take();
@@ -28,7 +29,7 @@ TEST(MessagePool, GivesAMessageBackOnlyWhenNobodyHoldsIt) {
   // Both are free now; either may come back, never a third.
   const sensor_msgs::Image* again = pool.take().get();
   EXPECT_EQ(pool.size(), 2u);
-  EXPECT_TRUE(again != nullptr);
+  EXPECT_TRUE(again == first_address || again == second_address) << "a new message while two were free";
 }
 
 TEST(MessagePool, KeepsAtMostItsCapacityAndTheLatest) {

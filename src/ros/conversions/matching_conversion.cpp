@@ -13,30 +13,26 @@ struct PlaneLayout {
   cv::Mat MatchingEvidence::*evidence_plane;
   const char* encoding;
   int cv_type;
-  bool optional;
+  bool EvidenceRequest::*requested;  // the switch of an optional plane; null: mandatory
+  bool optional() const { return requested != nullptr; }
 };
 
 const PlaneLayout kPlanes[] = {
-    {"disparity", &Matching::disparity, &MatchingEvidence::disparity, "16SC1", CV_16SC1, false},
+    {"disparity", &Matching::disparity, &MatchingEvidence::disparity, "16SC1", CV_16SC1, nullptr},
     {"best_disparity", &Matching::best_disparity, &MatchingEvidence::best_disparity, "16SC1",
-     CV_16SC1, false},
-    {"best_cost", &Matching::best_cost, &MatchingEvidence::best_cost, "32SC1", CV_32SC1, false},
+     CV_16SC1, nullptr},
+    {"best_cost", &Matching::best_cost, &MatchingEvidence::best_cost, "32SC1", CV_32SC1, nullptr},
     {"second_disparity", &Matching::second_disparity, &MatchingEvidence::second_disparity,
-     "16SC1", CV_16SC1, false},
+     "16SC1", CV_16SC1, nullptr},
     {"second_cost", &Matching::second_cost, &MatchingEvidence::second_cost, "32SC1", CV_32SC1,
-     false},
+     nullptr},
     {"right_disparity", &Matching::right_disparity, &MatchingEvidence::right_disparity, "16SC1",
-     CV_16SC1, false},
+     CV_16SC1, nullptr},
     {"small_window_disparity", &Matching::small_window_disparity,
-     &MatchingEvidence::small_window_disparity, "16SC1", CV_16SC1, true},
-    {"texture", &Matching::texture, &MatchingEvidence::texture, "32FC1", CV_32FC1, true},
+     &MatchingEvidence::small_window_disparity, "16SC1", CV_16SC1,
+     &EvidenceRequest::small_window},
+    {"texture", &Matching::texture, &MatchingEvidence::texture, "32FC1", CV_32FC1, &EvidenceRequest::texture},
 };
-
-bool wanted(const PlaneLayout& plane, const EvidenceRequest& request) {
-  if (!plane.optional) return true;
-  return plane.evidence_plane == &MatchingEvidence::small_window_disparity ? request.small_window
-                                                                            : request.texture;
-}
 
 // Whether `mat` is exactly the pixels of `image` (a view matchIntoMessage made).
 bool viewsImage(const cv::Mat& mat, int cv_type, const sensor_msgs::Image& image) {
@@ -50,7 +46,7 @@ bool viewsImage(const cv::Mat& mat, int cv_type, const sensor_msgs::Image& image
 void matchIntoMessage(int rows, int cols, const EvidenceRequest& request, Matching* message,
                       MatchingEvidence* evidence) {
   for (const PlaneLayout& plane : kPlanes) {
-    const bool sized = wanted(plane, request);
+    const bool sized = !plane.optional() || request.*(plane.requested);
     evidence->*(plane.evidence_plane) =
         imageMessageView(sized ? rows : 0, sized ? cols : 0, plane.cv_type, plane.encoding, message->header,
                          &(message->*(plane.message_plane)));
@@ -101,7 +97,7 @@ Status viewMatchingMessage(const Matching& message, MatchingEvidence* evidence) 
   for (const PlaneLayout& plane : kPlanes) {
     cv::Mat& view = views[index++];
     Status status = viewImageAs(message.*(plane.message_plane), plane.encoding, plane.cv_type,
-                                plane.optional, std::string("matching.") + plane.name, &view);
+                                plane.optional(), std::string("matching.") + plane.name, &view);
     if (!status) return status;
     if (!view.empty() && view.size() != views[0].size()) {
       return Status::Error(std::string("matching.") + plane.name + " is " +

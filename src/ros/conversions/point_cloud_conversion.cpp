@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include <sensor_msgs/PointField.h>
 
@@ -87,8 +88,11 @@ Status toPointCloud(const cv::Mat& geometric_disparity, const cv::Mat& colour,
   cloud->header = header;
   cloud->height = static_cast<uint32_t>(geometric_disparity.rows);
   cloud->width = static_cast<uint32_t>(geometric_disparity.cols);
-  cloud->fields = {floatField("x", 0), floatField("y", 4), floatField("z", 8),
-                   floatField("rgb", 12)};
+  // (Assigned only when they differ: a reused cloud keeps its fields, and a frame allocates no
+  // strings.)
+  static const std::vector<sensor_msgs::PointField> kFields = {floatField("x", 0), floatField("y", 4),
+                                                               floatField("z", 8), floatField("rgb", 12)};
+  if (cloud->fields != kFields) cloud->fields = kFields;
   cloud->is_bigendian = false;
   cloud->point_step = kPointStep;
   cloud->row_step = kPointStep * cloud->width;

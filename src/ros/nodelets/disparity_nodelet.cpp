@@ -52,8 +52,9 @@ class DisparityNodelet : public nodelet::Nodelet {
   void imageCb(const ImageConstPtr& left, const CameraInfoConstPtr& left_info,
                const ImageConstPtr& right, const CameraInfoConstPtr& right_info);
   // Grey, geometry-checked inputs and the backend's evidence; false (with the reason) on bad input.
+  // Checks the pair and matches it into evidence_, whose planes it points at `into`'s.
   Status match(const Image& left, const CameraInfo& left_info, const Image& right,
-               const CameraInfo& right_info, StereoGeometry* geometry);
+               const CameraInfo& right_info, Matching* into, StereoGeometry* geometry);
   void reject(const std::string& reason);
 
   std::unique_ptr<image_transport::ImageTransport> it_;
@@ -77,12 +78,10 @@ class DisparityNodelet : public nodelet::Nodelet {
 
   // Per-frame buffers, reused; never views of an input message (it is freed after its frame).
   cv::Mat left_grey_buffer_, right_grey_buffer_, float_disparity_;
-  // The backend's output. With a subscriber on `matching`, its planes view the planes of the
-  // Matching message about to be published (matchIntoMessage): the backend computes straight
-  // into it, and they are pointed at the next frame's message before the next match.
+  // The backend's output: its planes view the planes of a Matching message from the pool
+  // (matchIntoMessage), so the backend computes straight into the message published on
+  // `matching`; they are pointed at the next frame's message before the next match.
   MatchingEvidence evidence_;
-  bool evidence_views_message_ = false;
-  EvidenceRequest request_;  // what the backend was configured to compute
   MessagePool<Matching> matching_pool_;
   MessagePool<stereo_msgs::DisparityImage> disparity_pool_;
   NodeletDiagnostics diagnostics_;
@@ -215,9 +214,7 @@ void DisparityNodelet::configCb(DisparityConfig& config, uint32_t /*level*/) {
   Status status = toMatcherOptions(config, &options);
   std::lock_guard<std::mutex> lock(backend_mutex_);  // also guards the config state below
   if (status) {
-    const EvidenceRequest request = evidenceRequest(config);
-    if (backend_) status = backend_->configure(options, request);
-    if (status) request_ = request;
+    if (backend_) status = backend_->configure(options, evidenceRequest(config));
   }
   const std::string refusal = config_guard_.update(&config, status, "matching parameters");
   if (!refusal.empty()) NODELET_ERROR_THROTTLE(1.0, "%s", refusal.c_str());
@@ -229,7 +226,7 @@ void DisparityNodelet::reject(const std::string& reason) {
 }
 
 Status DisparityNodelet::match(const Image& left, const CameraInfo& left_info, const Image& right,
-                               const CameraInfo& right_info, StereoGeometry* geometry) {
+                               const CameraInfo& right_info, Matching* into, StereoGeometry* geometry) {
   Status status = checkImageSize(left.width, left.height, max_image_pixels_, "left image");
   if (status) status = checkImageSize(right.width, right.height, max_image_pixels_, "right image");
   if (!status) return status;
@@ -251,6 +248,7 @@ Status DisparityNodelet::match(const Image& left, const CameraInfo& left_info, c
     return Status::Error("left image is " + left.encoding + " but right image is " + right.encoding +
                          " (bit depths differ)");
   }
+  matchIntoMessage(left_grey.rows, left_grey.cols, backend_->request(), into, &evidence_);
   return backend_->compute(left_grey, right_grey, &evidence_);
 }
 
@@ -267,18 +265,10 @@ void DisparityNodelet::imageCb(const ImageConstPtr& left, const CameraInfoConstP
   if (!backend_) return;
   if (!config_guard_.valid()) return reject("matching parameters invalid: " + config_guard_.error());
   const auto start = std::chrono::steady_clock::now();
-  boost::shared_ptr<Matching> matching;
-  if (matching_pub_.getNumSubscribers() > 0) {
-    matching = matching_pool_.take();
-    matchIntoMessage(static_cast<int>(left->height), static_cast<int>(left->width), request_, matching.get(),
-                     &evidence_);
-    evidence_views_message_ = true;
-  } else if (evidence_views_message_) {
-    evidence_ = MatchingEvidence();  // buffers of its own, not a published message's
-    evidence_views_message_ = false;
-  }
+  // (Unpublished when nobody subscribes to `matching`: the message then comes straight back.)
+  const boost::shared_ptr<Matching> matching = matching_pool_.take();
   StereoGeometry geometry;
-  Status status = match(*left, *left_info, *right, *right_info, &geometry);
+  Status status = match(*left, *left_info, *right, *right_info, matching.get(), &geometry);
   if (!status) {
     reject(status.message());
     return;
@@ -298,7 +288,7 @@ void DisparityNodelet::imageCb(const ImageConstPtr& left, const CameraInfoConstP
     }
     disparity_pub_.publish(stereo_msgs::DisparityImageConstPtr(disparity));
   }
-  if (matching) {
+  if (matching_pub_.getNumSubscribers() > 0) {
     toMatchingMessage(evidence_, left->header, *left_info, *right_info, compute_ms, matching.get());
     matching_pub_.publish(MatchingConstPtr(matching));
   }
