@@ -92,10 +92,11 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
               "backend over shm\n(fpga_emulator, another process) and the CPU backend on one thread, "
               "frames alternating, medians. FPGA host: the whole compute(); driving: all of it but the "
               "conversion\nof the results to MatchingEvidence (upload, registers, wait, read-back "
-              "through the checksum); %% of the CPU backend's one-thread matching time:\n",
+              "through the checksum); %% of the CPU backend's one-thread matching time; verify: the sample\n"
+              "of pixels recomputed on the host (verify_pixels, part of the host's time):\n",
               fpga::limits::kParallelDisparities);
-  std::printf("  %-28s | %9s %8s %8s | %9s %9s | %9s %6s | %8s %6s | %8s\n", "case", "hw fps", "device", "bus",
-              "cpu 1t", "cpu all", "fpga host", "%", "driving", "%", "convert");
+  std::printf("  %-28s | %9s %8s %8s | %9s %9s | %9s %6s | %8s %6s | %8s %8s\n", "case", "hw fps", "device", "bus",
+              "cpu 1t", "cpu all", "fpga host", "%", "driving", "%", "convert", "verify");
   for (const FpgaCase& c : cases) {
     cv::Mat left, right;
     make_pair(c.width, c.height, &left, &right);
@@ -113,7 +114,7 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
     o.threads = 0;
     if (s.ok()) s = cpu_all.configure(o);
     MatchingEvidence fpga_evidence, cpu_evidence;
-    std::vector<double> host, driving, convert, one, all;
+    std::vector<double> host, driving, convert, verify, one, all;
     for (int i = 0; i < repeat + 2 && s.ok(); ++i) {
       double t0 = threadCpuMs();
       s = fpga.compute(left, right, &fpga_evidence);
@@ -131,6 +132,7 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
       host.push_back(fpga_ms);
       driving.push_back(fpga_ms - convert_ms);
       convert.push_back(convert_ms);
+      verify.push_back(std::atof(statusValue(status, "host CPU verifying the sample (ms)").c_str()));
       one.push_back(one_ms);
       all.push_back(all_ms);
     }
@@ -140,11 +142,11 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
     }
     const BackendStatus status = fpga.status();
     const double host_ms = median(host), one_ms = median(one), driving_ms = median(driving);
-    std::printf("  %-28s | %9s %5s ms %5s ms | %6.2f ms %6.2f ms | %6.2f ms %5.1f%% | %5.2f ms %5.1f%% | %5.2f ms\n",
+    std::printf("  %-28s | %9s %5s ms %5s ms | %6.2f ms %6.2f ms | %6.2f ms %5.1f%% | %5.2f ms %5.1f%% | %5.2f ms %5.2f ms\n",
                 c.label, statusValue(status, "modelled hardware frame rate (Hz)").c_str(),
                 statusValue(status, "modelled device time (ms)").c_str(),
                 statusValue(status, "modelled CPU bus time (ms)").c_str(), one_ms, median(all), host_ms,
-                100.0 * host_ms / one_ms, driving_ms, 100.0 * driving_ms / one_ms, median(convert));
+                100.0 * host_ms / one_ms, driving_ms, 100.0 * driving_ms / one_ms, median(convert), median(verify));
     // The same frame once through the RTL core under Verilator: its own cycle count (CYCLES).
     FpgaBackend rtl;
     s = rtl.initialize({{"device", "verilator"}, {"fallback", "none"}, {"device_timeout", "60"}});
@@ -157,6 +159,12 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
                 s.ok() ? statusValue(measured, "modelled device time (ms)").c_str() : "-",
                 s.ok() ? statusValue(measured, "modelled CPU bus time (ms)").c_str() : "-",
                 s.ok() ? "" : (": failed: " + s.message()).c_str());
+    // The line the checks read (keep its format): images uploaded over the bus, the full
+    // evidence read back, the S3E500 configuration of hw/registers.yaml.
+    std::printf("fpga_fps: %dx%d/%d/%dx%d evidence upload modelled=%s rtl=%s host_ms=%.3f part=xc3s500e\n", c.width,
+                c.height, c.disparity_range, c.window_size, c.window_size,
+                statusValue(status, "modelled hardware frame rate (Hz)").c_str(),
+                s.ok() ? statusValue(measured, "modelled hardware frame rate (Hz)").c_str() : "0", host_ms);
   }
 }
 

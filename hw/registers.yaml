@@ -12,7 +12,7 @@
 device:
   name: embedded_stereo SAD core
   magic: 0x5AD5            # IDENTITY_MAGIC: anything else is not this device
-  version: 1               # IDENTITY_VERSION: the driver accepts exactly this version
+  version: 2               # IDENTITY_VERSION: the driver accepts exactly this version (2: INPUT_CHECKSUM_*)
   device_id: 12            # the M6 CPU bus device ID the core answers on (0..31)
   register_words: 32768    # the device's 64 KB region of 16-bit words
   sram_words: 524288       # external SRAM, 18-bit words (16 data bits + 2 parity bits)
@@ -83,7 +83,7 @@ registers:
     description: "state of the core"
     fields:
       - {name: BUSY, bit: 0, description: "a run is in progress"}
-      - {name: DONE, bit: 1, description: "the last run finished; results, RESULT_FRAME_ID and RESULT_CHECKSUM valid"}
+      - {name: DONE, bit: 1, description: "the last run finished; results, RESULT_FRAME_ID, RESULT_CHECKSUM and INPUT_CHECKSUM_* valid"}
       - {name: ERROR, bit: 2, description: "the last run was refused or failed; ERROR_CODE says why"}
       - {name: IRQ_PENDING, bit: 3, description: "a run ended and IRQ_ENABLE was set; cleared by IRQ_ACK"}
       - {name: ERROR_CODE, bit: 8, width: 8, description: "see error_codes"}
@@ -116,6 +116,10 @@ registers:
   - {name: SCRATCH, offset: 0x27, access: rw, description: "free for the host (tests)"}
   - {name: COST_LOW, offset: 0x28, access: rw, description: "minimum-SAD threshold (thesis 6.5.2): result word 1's BELOW_LOW flags a best SAD below it (0: never)"}
   - {name: COST_HIGH, offset: 0x29, access: rw, description: "minimum-SAD threshold: ABOVE_HIGH flags a best SAD above it (0xFFFF: never)"}
+  - {name: INPUT_CHECKSUM_LEFT_LO, offset: 0x2A, access: ro, description: "Fletcher-32 of the left input words the sweeps of the run read, in the order read (each sweep's source row, band row OUTPUT_FIRST_ROW - WINDOW/2 - 1 + k clamped to the band, words 0 .. ceil(WIDTH/2) - 1), bits 0-15: the host compares it with what it uploaded"}
+  - {name: INPUT_CHECKSUM_LEFT_HI, offset: 0x2B, access: ro, description: "bits 16-31"}
+  - {name: INPUT_CHECKSUM_RIGHT_LO, offset: 0x2C, access: ro, description: "the same of the right input words, bits 0-15"}
+  - {name: INPUT_CHECKSUM_RIGHT_HI, offset: 0x2D, access: ro, description: "bits 16-31"}
 
   # The camera interfaces (thesis 2.6: both cameras wired to the FPGA, which listens to their
   # PCLK, HSYNC, VSYNC and Y0-Y7): a block of its own beside the core. It writes each pair of

@@ -6,7 +6,8 @@
 // the SRAM controller's ports (reads: a word a cycle, in order; writes: one or two adjacent
 // words a cycle). A run of one band goes through these phases, one after the other:
 //   check   -> the registers latched at START, checked as the device model does (3 cycles);
-//   sweep   -> one input row of both images read from SRAM (two pixels a word) and shifted into
+//   sweep   -> one input row of both images read from SRAM (two pixels a word, each image's words
+//              through a Fletcher-32 unit of its own: INPUT_CHECKSUM_*) and shifted into
 //              the line buffers, a column a cycle: the x-Sobel (or the pixels as they are) of the
 //              row before it joins the `window` filtered rows, the two raw rows move along;
 //              window + 2 sweeps fill the buffers, one more precedes every further result row;
@@ -68,7 +69,7 @@ module stereo_sad_core (
   reg [15:0] r_left_lo, r_left_hi, r_right_lo, r_right_hi, r_result_lo, r_result_hi;
   reg [15:0] r_cost_low, r_cost_high;
   reg [15:0] r_runs_done, r_runs_failed, r_resets;
-  reg [31:0] r_checksum, r_cycles;
+  reg [31:0] r_checksum, r_cycles, r_input_left, r_input_right;
   reg        irq_enable, st_busy, st_done, st_error, st_irq;
   reg [7:0]  st_code;
   assign irq = st_irq;
@@ -156,6 +157,15 @@ module stereo_sad_core (
   assign read_address = (request_right ? right_row_base : left_row_base) + {9'd0, request_word};
   wire request_taken = requesting && read_ready;
   wire answer = read_valid && discard == 5'd0;
+  // The checksums of what the sweeps read (INPUT_CHECKSUM_LEFT, _RIGHT): each answer through
+  // its image's Fletcher-32 unit as it arrives, in the order read.
+  wire [31:0] input_left_value, input_right_value;
+  fletcher32_unit input_left_sum (
+    .clk(clk), .clear(phase == S_CHECK), .add(answer && !answer_right), .two(1'b0),
+    .word0(read_data), .word1(16'd0), .value(input_left_value));
+  fletcher32_unit input_right_sum (
+    .clk(clk), .clear(phase == S_CHECK), .add(answer && answer_right), .two(1'b0),
+    .word0(read_data), .word1(16'd0), .value(input_right_value));
 
   // ---------------------------------------------------------------- line buffers
   // Column c of each image's line buffer: filtered rows, newest first (slot 0 = the window's
@@ -618,7 +628,7 @@ module stereo_sad_core (
       r_left_lo <= 16'd0; r_left_hi <= 16'd0; r_right_lo <= 16'd0; r_right_hi <= 16'd0;
       r_result_lo <= 16'd0; r_result_hi <= 16'd0; r_cost_low <= 16'd0; r_cost_high <= 16'd0;
       r_runs_done <= 16'd0; r_runs_failed <= 16'd0; r_resets <= 16'd0;
-      r_checksum <= 32'd0; r_cycles <= 32'd0;
+      r_checksum <= 32'd0; r_cycles <= 32'd0; r_input_left <= 32'd0; r_input_right <= 32'd0;
       pending <= 5'd0; discard <= 5'd0; answer_right <= 1'b0;
       left_count <= 4'd0; right_count <= 4'd0; left_head <= 3'd0; left_tail <= 3'd0;
       right_head <= 3'd0; right_tail <= 3'd0;
@@ -731,6 +741,8 @@ module stereo_sad_core (
             phase <= S_IDLE;
             st_busy <= 1'b0; st_done <= 1'b1;
             r_checksum <= checksum_value;
+            r_input_left <= input_left_value;
+            r_input_right <= input_right_value;
             r_result_frame_id <= w_frame_id;
             r_runs_done <= r_runs_done + 16'd1;
             if (irq_enable) st_irq <= 1'b1;
@@ -876,6 +888,10 @@ module stereo_sad_core (
         ES_REG_RESULT_BASE_HI: bus_read_data <= r_result_hi;
         ES_REG_RESULT_CHECKSUM_LO: bus_read_data <= r_checksum[15:0];
         ES_REG_RESULT_CHECKSUM_HI: bus_read_data <= r_checksum[31:16];
+        ES_REG_INPUT_CHECKSUM_LEFT_LO: bus_read_data <= r_input_left[15:0];
+        ES_REG_INPUT_CHECKSUM_LEFT_HI: bus_read_data <= r_input_left[31:16];
+        ES_REG_INPUT_CHECKSUM_RIGHT_LO: bus_read_data <= r_input_right[15:0];
+        ES_REG_INPUT_CHECKSUM_RIGHT_HI: bus_read_data <= r_input_right[31:16];
         ES_REG_CYCLES_LO: bus_read_data <= r_cycles[15:0];
         ES_REG_CYCLES_HI: bus_read_data <= r_cycles[31:16];
         ES_REG_RUNS_DONE: bus_read_data <= r_runs_done;

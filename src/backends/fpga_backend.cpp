@@ -10,6 +10,7 @@
 #include "embedded_stereo/core/sad_matcher.h"
 #include "fpga/device_link.h"
 #include "fpga/fpga_driver.h"
+#include "fpga/sample_verifier.h"
 
 namespace embedded_stereo {
 
@@ -20,8 +21,10 @@ struct FpgaBackend::State {
   std::string device = "model";
   std::string fallback_name = "embedded_stereo/cpu";
   double device_timeout = 1.0;
+  int verify_pixels = kDefaultVerifyPixels;
 
   fpga::FpgaDriver driver;
+  fpga::SampleVerifier verifier;
   std::unique_ptr<CpuBackend> fallback;  // null with fallback "none"
 
   // Device state (guarded by mutex: status() may be called from another thread).
@@ -30,7 +33,9 @@ struct FpgaBackend::State {
   Clock::time_point next_probe;
   double backoff_s = 0.5;
   long frames_device = 0, frames_fallback = 0, frames_dropped = 0, probes = 0;
-  long faults[6] = {0, 0, 0, 0, 0, 0};  // by fpga::DeviceFault
+  long faults[fpga::kDeviceFaultKinds] = {};  // by fpga::DeviceFault
+  long frames_verified = 0;
+  double verify_cpu_ms = 0;  // the last frame's sample
   std::string last_fault;
   fpga::FrameReport last_report;
 
@@ -78,7 +83,7 @@ BackendCapabilities FpgaBackend::capabilities() const {
 }
 
 std::vector<std::string> FpgaBackend::settingNames() const {
-  return {"device", "fallback", "device_timeout"};
+  return {"device", "fallback", "device_timeout", "verify_pixels"};
 }
 
 Status FpgaBackend::onInitialize(const BackendSettings& settings) {
@@ -100,6 +105,13 @@ Status FpgaBackend::onInitialize(const BackendSettings& settings) {
         return Status::Error("device_timeout '" + kv.second + "': seconds, > 0 and <= 60");
       }
       s.device_timeout = t;
+    } else if (kv.first == "verify_pixels") {
+      char* end = nullptr;
+      const long n = std::strtol(kv.second.c_str(), &end, 10);
+      if (end == kv.second.c_str() || *end != '\0' || n < 0 || n > 100000) {
+        return Status::Error("verify_pixels '" + kv.second + "': pixels a frame, 0 (none) to 100000");
+      }
+      s.verify_pixels = static_cast<int>(n);
     }
   }
   if (s.fallback_name == "none") s.fallback.reset();
@@ -133,7 +145,20 @@ Status FpgaBackend::compute(const cv::Mat& left, const cv::Mat& right, MatchingE
     if (s.on_device) {
       std::string reason;
       fpga::FrameReport report;
-      const fpga::DeviceFault fault = s.driver.match(left, right, o, s.device_timeout, evidence, &reason, &report);
+      fpga::DeviceFault fault = s.driver.match(left, right, o, s.device_timeout, evidence, &reason, &report);
+      if (fault == fpga::DeviceFault::kNone && s.verify_pixels > 0) {
+        // The device is not trusted: a sample of its pixels recomputed here (sample_verifier.h).
+        const double started = fpga::threadCpuMs();
+        const int wrong = s.verifier.verify(left, right, o, *evidence, static_cast<uint32_t>(s.frames_verified),
+                                            s.verify_pixels, &reason);
+        s.verify_cpu_ms = fpga::threadCpuMs() - started;
+        ++s.frames_verified;
+        if (wrong > 0) {
+          reason = std::to_string(wrong) + " of " + std::to_string(s.verify_pixels) +
+                   " pixels recomputed on the host differ; " + reason;
+          fault = fpga::DeviceFault::kVerification;
+        }
+      }
       if (fault == fpga::DeviceFault::kNone) {
         ++s.frames_device;
         s.last_report = report;
@@ -189,9 +214,11 @@ BackendStatus FpgaBackend::status() const {
   add("frames on the device", std::to_string(s.frames_device));
   add("frames on the fallback", std::to_string(s.frames_fallback));
   add("frames dropped", std::to_string(s.frames_dropped));
-  static const char* const names[] = {"", "faults: timeout", "faults: device error", "faults: frame id",
-                                      "faults: checksum", "faults: device gone"};
-  for (int i = 1; i < 6; ++i) add(names[i], std::to_string(s.faults[i]));
+  static const char* const names[fpga::kDeviceFaultKinds] = {
+      "", "faults: timeout", "faults: device error", "faults: frame id", "faults: checksum",
+      "faults: device gone", "faults: input checksum", "faults: implausible results", "faults: verification"};
+  for (int i = 1; i < fpga::kDeviceFaultKinds; ++i) add(names[i], std::to_string(s.faults[i]));
+  add("verified pixels a frame", std::to_string(s.verify_pixels));
   add("probes", std::to_string(s.probes));
   add("last fault", s.last_fault);
   const double seconds = s.last_report.modelledSeconds();
@@ -208,6 +235,8 @@ BackendStatus FpgaBackend::status() const {
   add("host CPU reading the results back (ms)", text);
   std::snprintf(text, sizeof(text), "%.3f", s.last_report.convert_ms);
   add("of it converting them to evidence (ms)", text);
+  std::snprintf(text, sizeof(text), "%.3f", s.verify_cpu_ms);
+  add("host CPU verifying the sample (ms)", text);
   return b;
 }
 

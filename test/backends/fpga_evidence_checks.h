@@ -1,5 +1,6 @@
 // What the FPGA tests share: a textured test pair and the plane-by-plane comparison of the
-// FPGA backend's evidence with the CPU backend's (fpga_model_test, fpga_rtl_test).
+// FPGA backend's evidence with the CPU backend's (fpga_model_test, fpga_rtl_test); the frames
+// and the status lookup of the fault tests (fpga_faults_test, fpga_untrusted_device_test).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,17 +9,34 @@
 
 #include <algorithm>
 #include <random>
+#include <string>
 
 #include "../support/evidence_checks.h"
 #include "../support/test_data.h"
+#include "embedded_stereo/backends/stereo_backend.h"
 #include "embedded_stereo/core/matching_evidence.h"
 
 namespace embedded_stereo {
 namespace {
 
+// Frame i of the fault tests: random texture shifted by 3 + i % 5 pixels.
+inline void shiftedFrame(int i, cv::Mat* left, cv::Mat* right, int rows = 60, int cols = 96) {
+  *left = testing_support::randomImage(rows, cols, CV_8UC1, 100 + i);
+  *right = cv::Mat(left->size(), CV_8UC1, cv::Scalar(0));
+  const int s = 3 + i % 5;
+  (*left)(cv::Rect(s, 0, left->cols - s, left->rows)).copyTo((*right)(cv::Rect(0, 0, left->cols - s, left->rows)));
+}
+
+// The value of `key` in a backend's status ("?" if it has none).
+inline std::string statusValue(const BackendStatus& status, const std::string& key) {
+  for (const auto& kv : status.values)
+    if (kv.first == key) return kv.second;
+  return "?";
+}
+
 // A textured pair with a shift, a slanted band and noise, so that every rule (ties, second
 // best, borders, right view) is exercised.
-void makePair(int width, int height, int shift, unsigned seed, cv::Mat* left, cv::Mat* right) {
+inline void makePair(int width, int height, int shift, unsigned seed, cv::Mat* left, cv::Mat* right) {
   *left = testing_support::randomImage(height, width, CV_8UC1, seed);
   cv::GaussianBlur(*left, *left, cv::Size(3, 3), 0.8);
   *right = cv::Mat(height, width, CV_8UC1);

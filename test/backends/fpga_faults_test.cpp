@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "fpga_emulator_process.h"
+#include "fpga_evidence_checks.h"
 #include "../support/test_data.h"
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/backends/fpga_backend.h"
@@ -32,20 +33,6 @@ MatcherOptions smallOptions() {
   return o;
 }
 
-// Frame i: random texture shifted by 3 + i % 5 pixels.
-void frame(int i, cv::Mat* left, cv::Mat* right) {
-  *left = testing_support::randomImage(60, 96, CV_8UC1, 100 + i);
-  *right = cv::Mat(left->size(), CV_8UC1, cv::Scalar(0));
-  const int s = 3 + i % 5;
-  (*left)(cv::Rect(s, 0, left->cols - s, left->rows)).copyTo((*right)(cv::Rect(0, 0, left->cols - s, left->rows)));
-}
-
-std::string value(const BackendStatus& status, const std::string& key) {
-  for (const auto& kv : status.values)
-    if (kv.first == key) return kv.second;
-  return "?";
-}
-
 // Runs `frames` frames through an FPGA backend with `settings`; every frame must equal the
 // CPU backend's. Returns the backends' names per frame.
 std::vector<std::string> runFrames(FpgaBackend* fpga, int frames) {
@@ -54,7 +41,7 @@ std::vector<std::string> runFrames(FpgaBackend* fpga, int frames) {
   std::vector<std::string> produced_by;
   for (int i = 0; i < frames; ++i) {
     cv::Mat left, right;
-    frame(i, &left, &right);
+    shiftedFrame(i, &left, &right);
     MatchingEvidence a, b;
     const Status s = fpga->compute(left, right, &a);
     EXPECT_TRUE(s.ok()) << "frame " << i << ": " << s.message();
@@ -89,9 +76,9 @@ TEST(FpgaFaults, AHungCoreIsResetAndItsFramesComeFromTheFallback) {
   }
   EXPECT_NE(by[2].find("timeout"), std::string::npos) << by[2];
   const BackendStatus s = fpga->status();
-  EXPECT_EQ(value(s, "faults: timeout"), "3");
-  EXPECT_EQ(value(s, "frames on the fallback"), "3");
-  EXPECT_EQ(value(s, "frames on the device"), "6");
+  EXPECT_EQ(statusValue(s, "faults: timeout"), "3");
+  EXPECT_EQ(statusValue(s, "frames on the fallback"), "3");
+  EXPECT_EQ(statusValue(s, "frames on the device"), "6");
   EXPECT_EQ(s.level, BackendStatus::kOk) << "back on the device after the reset: " << s.summary;
 }
 
@@ -101,7 +88,7 @@ TEST(FpgaFaults, WrongChecksumsAndFlippedBitsAreCaughtAndRecomputed) {
     const std::vector<std::string> by = runFrames(fpga.get(), 6);
     for (int i = 0; i < 6; ++i) EXPECT_EQ(fromFallback(by[i]), i % 2 == 1) << device << " frame " << i;
     EXPECT_NE(by[1].find("checksum mismatch"), std::string::npos) << by[1];
-    EXPECT_EQ(value(fpga->status(), "faults: checksum"), "3") << device;
+    EXPECT_EQ(statusValue(fpga->status(), "faults: checksum"), "3") << device;
   }
 }
 
@@ -127,7 +114,7 @@ TEST(FpgaFaults, ADeviceGoneMidFrameIsProbedAgainAndUsedWhenItReturns) {
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   by = runFrames(fpga.get(), 1);
   EXPECT_EQ(by[0], "fpga") << "resumed on the device";
-  EXPECT_EQ(value(fpga->status(), "faults: device gone"), "1");
+  EXPECT_EQ(statusValue(fpga->status(), "faults: device gone"), "1");
   EXPECT_EQ(fpga->status().level, BackendStatus::kOk);
 }
 
@@ -142,14 +129,14 @@ TEST(FpgaFaults, ASlowDeviceIsWaitedForUpToTheTimeout) {
 TEST(FpgaFaults, WithoutAFallbackAFailedFrameIsDroppedNeverPublishedWrong) {
   auto fpga = backend("model:checksum:2", "none");
   cv::Mat left, right;
-  frame(0, &left, &right);
+  shiftedFrame(0, &left, &right);
   MatchingEvidence e;
   EXPECT_TRUE(fpga->compute(left, right, &e).ok());
   const Status s = fpga->compute(left, right, &e);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("checksum mismatch"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("frame dropped (fallback none)"), std::string::npos) << s.message();
-  EXPECT_EQ(value(fpga->status(), "frames dropped"), "1");
+  EXPECT_EQ(statusValue(fpga->status(), "frames dropped"), "1");
 }
 
 TEST(FpgaFaults, FramesTheDeviceCannotTakeGoToTheFallbackWithoutAFault) {
@@ -162,7 +149,7 @@ TEST(FpgaFaults, FramesTheDeviceCannotTakeGoToTheFallbackWithoutAFault) {
   ASSERT_TRUE(cpu.configure(smallOptions()).ok());
   ASSERT_TRUE(cpu.compute(wide, wide, &b).ok());
   EXPECT_EQ(cv::norm(a.disparity, b.disparity, cv::NORM_INF), 0);
-  EXPECT_EQ(value(fpga->status(), "faults: timeout"), "0");
+  EXPECT_EQ(statusValue(fpga->status(), "faults: timeout"), "0");
   EXPECT_EQ(fpga->status().level, BackendStatus::kOk);
 }
 
@@ -174,7 +161,7 @@ TEST(FpgaFaults, SettingsAreCheckedByName) {
   ASSERT_TRUE(fpga.initialize({{"devise", "model"}, {"device", "model"}}, &ignored).ok());
   ASSERT_EQ(ignored.names, std::vector<std::string>{"devise"});
   EXPECT_EQ(ignored.describe(fpga),
-            "backend 'fpga' takes no setting 'devise' (it takes device, fallback, device_timeout): ignored");
+            "backend 'fpga' takes no setting 'devise' (it takes device, fallback, device_timeout, verify_pixels): ignored");
   EXPECT_NE(fpga.initialize({{"fallback", "gpu"}}).message().find("use embedded_stereo/cpu or none"),
             std::string::npos);
   EXPECT_NE(fpga.initialize({{"device_timeout", "-1"}}).message().find("device_timeout"), std::string::npos);
@@ -248,8 +235,8 @@ TEST_F(FpgaEmulatorProcess, InjectedFaultsInTheProcessCostNoFrame) {
     const bool faulty = (i + 1) % 2 == 0 || (i + 1) % 3 == 0;
     EXPECT_EQ(fromFallback(by[i]), faulty) << "frame " << i << ": " << by[i];
   }
-  EXPECT_EQ(value(fpga->status(), "faults: timeout"), "3");
-  EXPECT_EQ(value(fpga->status(), "faults: checksum"), "1") << "frame 3 (frame 6 hangs first)";
+  EXPECT_EQ(statusValue(fpga->status(), "faults: timeout"), "3");
+  EXPECT_EQ(statusValue(fpga->status(), "faults: checksum"), "1") << "frame 3 (frame 6 hangs first)";
 }
 
 TEST_F(FpgaEmulatorProcess, AKilledEmulatorCostsNoFrameAndARestartedOneIsUsedAgain) {

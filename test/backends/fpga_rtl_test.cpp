@@ -56,7 +56,7 @@ class RtlCore : public ::testing::Test {
   void expectSameRun(const BandRegisters& b, uint16_t frame_id, const std::string& what) {
     ASSERT_EQ(checkBand(b), error::NONE) << what;
     SadCoreScratch scratch;
-    const uint32_t model_checksum = runSadCore(b, model_sram_.data(), &scratch);
+    const CoreChecksums model_sums = runSadCore(b, model_sram_.data(), &scratch);
     writeBand(b, frame_id);
     core_.busWrite(reg::CONTROL, bits::CONTROL_START | bits::CONTROL_IRQ_ENABLE);
     const uint64_t ran = core_.runWhileBusy(uint64_t(1) << 30);
@@ -75,7 +75,9 @@ class RtlCore : public ::testing::Test {
       }
     }
     EXPECT_EQ(differ, 0) << what << ": words that differ";
-    EXPECT_EQ(read32(reg::RESULT_CHECKSUM_LO), model_checksum) << what;
+    EXPECT_EQ(read32(reg::RESULT_CHECKSUM_LO), model_sums.result) << what;
+    EXPECT_EQ(read32(reg::INPUT_CHECKSUM_LEFT_LO), model_sums.input_left) << what;
+    EXPECT_EQ(read32(reg::INPUT_CHECKSUM_RIGHT_LO), model_sums.input_right) << what;
     const uint32_t cycles = read32(reg::CYCLES_LO);
     EXPECT_NEAR(static_cast<double>(cycles), static_cast<double>(ran), 2) << what << ": CYCLES is what the core ran";
     const double modelled = static_cast<double>(runTiming(b).cycles);

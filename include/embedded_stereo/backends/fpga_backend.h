@@ -5,8 +5,9 @@
 //
 // Every frame gives evidence equal bit for bit to the CPU backend's: from the device, or,
 // when the device fails (no interrupt within device_timeout, a refused run, results of
-// another run or with a wrong checksum, the device gone), from the fallback, after a reset of
-// the core. A device that is gone is probed again with back-off (0.5 s doubling to 30 s) and
+// another run or with a wrong checksum, the device gone) or lies (input checksums other than
+// the upload's, result words or cycle counts no correct core gives, a sample of verify_pixels
+// pixels recomputed on the host that differs), from the fallback, after a reset of the core. A device that is gone is probed again with back-off (0.5 s doubling to 30 s) and
 // used again once it answers. With fallback "none" a failed frame is an error, never output.
 #pragma once
 
@@ -16,6 +17,11 @@
 
 namespace embedded_stereo {
 
+// Pixels of every device frame recomputed on the host (fpga/sample_verifier.h): a frame
+// wrong in 1 % of its pixels passes with probability 0.99^256 = 7.6 % (a device wrong in
+// three frames running, 0.04 %), for about 0.2-0.4 ms of host CPU a 640x480/64 frame.
+constexpr int kDefaultVerifyPixels = 256;
+
 class FpgaBackend : public StereoBackend {
  public:
   FpgaBackend();
@@ -24,7 +30,7 @@ class FpgaBackend : public StereoBackend {
   // What the device computes: windows 3..11, up to 128 disparities in -128..255, prefilter
   // none or xsobel, 8-bit grey; subpixel and texture are computed on the host.
   BackendCapabilities capabilities() const override;
-  // device, fallback, device_timeout.
+  // device, fallback, device_timeout, verify_pixels.
   std::vector<std::string> settingNames() const override;
   Status compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
                  MatchingEvidence* evidence) override;
@@ -34,7 +40,8 @@ class FpgaBackend : public StereoBackend {
 
  protected:
   // Settings: device (model), fallback (embedded_stereo/cpu or none), device_timeout
-  // (seconds per band, > 0; 1.0).
+  // (seconds per band, > 0; 1.0), verify_pixels (pixels a frame recomputed on the host,
+  // 0 none; kDefaultVerifyPixels).
   Status onInitialize(const BackendSettings& settings) override;
   Status onConfigure(const MatcherOptions& options, const EvidenceRequest& request) override;
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <random>
 #include <thread>
 
 #include "sad_core_model.h"
@@ -18,9 +19,12 @@ Status FaultInjection::add(const std::string& spec) {
   const std::string kind = spec.substr(0, colon);
   int* target = kind == "hang" ? &hang_every : kind == "checksum" ? &checksum_every
               : kind == "bitflip" ? &bitflip_every : kind == "exit" ? &exit_every
+              : kind == "garbage" ? &garbage_every : kind == "input" ? &input_every
+              : kind == "cycles" ? &cycles_every
               : kind == "slow" ? &slow_ms : kind == "camera-stop" ? &camera_stop_after : nullptr;
   if (!target || colon == std::string::npos) {
-    return Status::Error("fault '" + spec + "': use hang:N, checksum:N, bitflip:N, exit:N, slow:MS, camera-stop:N or identity");
+    return Status::Error("fault '" + spec + "': use hang:N, checksum:N, bitflip:N, exit:N, garbage:N, input:N, cycles:N, "
+                         "slow:MS, camera-stop:N or identity");
   }
   char* end = nullptr;
   const long n = std::strtol(spec.c_str() + colon + 1, &end, 10);
@@ -32,7 +36,8 @@ Status FaultInjection::add(const std::string& spec) {
 }
 
 bool FaultInjection::any() const {
-  return hang_every || checksum_every || bitflip_every || exit_every || slow_ms || camera_stop_after || wrong_identity;
+  return hang_every || checksum_every || bitflip_every || exit_every || garbage_every || input_every || cycles_every ||
+         slow_ms || camera_stop_after || wrong_identity;
 }
 
 DeviceEmulator::DeviceEmulator(DeviceMemory memory, FaultInjection faults, CoreKind core)
@@ -70,6 +75,9 @@ DeviceEmulator::FrameFault DeviceEmulator::faultOfRun(uint16_t frame_id) {
                    : every(faults_.hang_every)     ? FrameFault::kHang
                    : every(faults_.checksum_every) ? FrameFault::kChecksum
                    : every(faults_.bitflip_every)  ? FrameFault::kBitflip
+                   : every(faults_.garbage_every)  ? FrameFault::kGarbage
+                   : every(faults_.input_every)    ? FrameFault::kInput
+                   : every(faults_.cycles_every)   ? FrameFault::kCycles
                                                    : FrameFault::kNone;
   }
   return frame_fault_;
@@ -122,6 +130,15 @@ void DeviceEmulator::run(Outcome* outcome) {
                                          camera_.overlapsFrameBuffers(band.result_base, band.resultWords()))) {
     result.error = error::BAD_MEMORY;
   } else {
+    if (fault == FrameFault::kInput && checkBand(band) == error::NONE) {
+      // As a disturbed SRAM or another master scribbling would leave them: 8 words of the left
+      // band at random, all of them words the sweeps read.
+      std::mt19937 random(frame_id);
+      for (int i = 0; i < 8; ++i) {
+        const uint32_t row = random() % band.height, word = random() % ((band.width + 1) / 2);
+        memory_.sram[band.left_base + row * band.stride + word] ^= static_cast<uint16_t>(1 + random() % 0xFFFF);
+      }
+    }
     result = core_->run(band, frame_id);
   }
   const uint16_t code = result.error;
@@ -132,6 +149,15 @@ void DeviceEmulator::run(Outcome* outcome) {
   } else {
     uint32_t checksum = result.checksum;
     if (fault == FrameFault::kChecksum) checksum ^= 0x00010001u;
+    std::mt19937 random(frame_id);
+    if (fault == FrameFault::kGarbage) {
+      uint16_t* words = memory_.sram + band.result_base;
+      for (uint32_t i = 0; i < band.resultWords(); ++i) words[i] = static_cast<uint16_t>(random());
+      Fletcher32 sum;
+      sum.add(words, band.resultWords());
+      checksum = sum.value();
+    }
+    if (fault == FrameFault::kCycles) result.cycles = random();
     if (fault == FrameFault::kBitflip) {
       // A bit of the middle result row's best cost, as a disturbed SRAM write would leave it.
       const uint32_t row = band.output_rows / 2, x = band.width / 2;
@@ -139,6 +165,8 @@ void DeviceEmulator::run(Outcome* outcome) {
     }
     if (faults_.slow_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(faults_.slow_ms));
     memory_.write32(reg::RESULT_CHECKSUM_LO, checksum);
+    memory_.write32(reg::INPUT_CHECKSUM_LEFT_LO, result.input_left);
+    memory_.write32(reg::INPUT_CHECKSUM_RIGHT_LO, result.input_right);
     memory_.write32(reg::CYCLES_LO, result.cycles);
     memory_.write(reg::RESULT_FRAME_ID, frame_id);
     memory_.write(reg::RUNS_DONE, static_cast<uint16_t>(memory_.read(reg::RUNS_DONE) + 1));

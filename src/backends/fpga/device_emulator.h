@@ -25,12 +25,17 @@ struct FaultInjection {
   int checksum_every = 0;  // RESULT_CHECKSUM does not match the results
   int bitflip_every = 0;   // one bit of a result word flips after the checksum was taken
   int exit_every = 0;      // the serving process ends mid-frame, as a vanishing device would
+  // A device that lies (a bitstream bug, an upset in the logic): its checksums are right, the
+  // rest is not.
+  int garbage_every = 0;   // random result words, RESULT_CHECKSUM taken over them
+  int input_every = 0;     // 8 input words change in SRAM before the core reads them
+  int cycles_every = 0;    // CYCLES reads a random count
   int slow_ms = 0;         // every run takes this many milliseconds longer
   int camera_stop_after = 0;  // the cameras stop delivering after this many frames (a camera fault)
   bool wrong_identity = false;  // IDENTITY_MAGIC reads wrong from power-up
 
-  // Adds one fault given as "hang:N", "checksum:N", "bitflip:N", "exit:N", "slow:MS",
-  // "camera-stop:N" or "identity".
+  // Adds one fault given as "hang:N", "checksum:N", "bitflip:N", "exit:N", "garbage:N",
+  // "input:N", "cycles:N", "slow:MS", "camera-stop:N" or "identity".
   Status add(const std::string& spec);
   bool any() const;
 };
@@ -70,7 +75,7 @@ class DeviceEmulator {
   const FaultInjection& faults() const { return faults_; }
 
  private:
-  enum class FrameFault { kNone, kHang, kChecksum, kBitflip, kExit };
+  enum class FrameFault { kNone, kHang, kChecksum, kBitflip, kExit, kGarbage, kInput, kCycles };
   FrameFault faultOfRun(uint16_t frame_id);
   void run(Outcome* outcome);
 

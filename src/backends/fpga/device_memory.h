@@ -95,6 +95,15 @@ struct BandRegisters {
   void write(DeviceMemory* m) const {
     for (const RegisterValue& r : registerValues()) m->write(r.first, r.second);
   }
+  // The sweeps of the run read, in order, band row sweepRow(k) of both images for
+  // k = 0 .. sweeps() - 1: the rows from the one above the first window's top to the one below
+  // the last window's bottom, clamped to the band (the core's row reader, and what
+  // INPUT_CHECKSUM_* cover: the host's expectation of them).
+  int sweeps() const { return window + 1 + output_rows; }
+  int sweepRow(int k) const {
+    const int row = output_first_row - window / 2 - 1 + k;
+    return row < 0 ? 0 : row > height - 1 ? height - 1 : row;
+  }
   // Words of each input band and of the results.
   uint32_t inputWords() const { return static_cast<uint32_t>(stride) * height; }
   uint32_t resultWords() const {

@@ -99,13 +99,55 @@ void convertRow(const uint16_t* words, int y, int W, const MatcherOptions& o, Ma
   }
 }
 
+// The planes of a result row, for the checks of checkResultRow() (one loop without branches:
+// the flags of every pixel or-ed together).
+EMBEDDED_STEREO_ROW_CLONES
+bool resultRowPlausible(const uint16_t* __restrict indices, const uint16_t* __restrict right,
+                        const uint16_t* __restrict best_cost, const uint16_t* __restrict second_cost,
+                        const uint16_t* __restrict minus, const uint16_t* __restrict plus, int W, int r, int dmin,
+                        int range, int max_cost) {
+  using namespace result;
+  int bad = 0;
+  for (int x = 0; x < W; ++x) {
+    const int best = (indices[x] & INDICES_BEST_INDEX) >> INDICES_BEST_INDEX_SHIFT;
+    const int second = (indices[x] & INDICES_SECOND_INDEX) >> INDICES_SECOND_INDEX_SHIFT;
+    const int view = (right[x] & RIGHT_RIGHT_INDEX) >> RIGHT_RIGHT_INDEX_SHIFT;
+    const int pixel = (x >= r) & (x <= W - 1 - r);
+    const int xb = x - (dmin + best - 1), xs = x - (dmin + second - 1), xl = x + dmin + view - 1;
+    const int bc = best_cost[x], sc = second_cost[x], cm = minus[x], cp = plus[x];
+    const int spread = second - best;
+    bad |= (best > range) | (second > range) | (view > range);
+    bad |= (right[x] & ~(RIGHT_RIGHT_INDEX | RIGHT_BELOW_LOW | RIGHT_ABOVE_HIGH)) != 0;
+    bad |= (best == 0) & ((second != 0) | (bc != kNoCost) | (cm != kNoCost) | (cp != kNoCost));
+    bad |= (best != 0) & ((pixel == 0) | (xb < r) | (xb > W - 1 - r) | (bc > max_cost));
+    bad |= (second != 0) & ((xs < r) | (xs > W - 1 - r) | (sc > max_cost) | (sc < bc) | (spread < 2 && spread > -2));
+    bad |= (view != 0) & ((pixel == 0) | (xl < r) | (xl > W - 1 - r));
+    bad |= (cm != kNoCost) & ((cm < bc) | (cm > max_cost));
+    bad |= (cp != kNoCost) & ((cp < bc) | (cp > max_cost));
+  }
+  return bad == 0;
+}
+
+}  // namespace
+
 double threadCpuMs() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
-}  // namespace
+bool checkResultRow(const uint16_t* words, int W, int window, int dmin, int range, int prefilter, int cap,
+                    int result_words) {
+  if (W < 1 || range < 1 || range > 255) return false;
+  auto plane = [&](int word) { return words + static_cast<size_t>(word) * W; };
+  // Without the neighbour-cost planes the best cost's plane stands in for them (always plausible).
+  const bool neighbours = result_words == result::kWordsPerPixel;
+  const int max_cost = window * window * (prefilter ? 2 * cap : 255);
+  return resultRowPlausible(plane(result::INDICES), plane(result::RIGHT), plane(result::BEST_COST),
+                            plane(result::SECOND_COST), plane(neighbours ? result::COST_MINUS : result::BEST_COST),
+                            plane(neighbours ? result::COST_PLUS : result::BEST_COST), W, window / 2, dmin, range,
+                            max_cost);
+}
 
 void refineSubpixelRow(const int16_t* best, const Cost* best_cost, const uint16_t* minus, const uint16_t* plus,
                        Subpixel method, int16_t* disparity, int n) {
@@ -121,6 +163,9 @@ const char* toString(DeviceFault fault) {
     case DeviceFault::kFrameId: return "frame id mismatch";
     case DeviceFault::kChecksum: return "checksum mismatch";
     case DeviceFault::kGone: return "device gone";
+    case DeviceFault::kInputChecksum: return "input checksum mismatch";
+    case DeviceFault::kImplausible: return "implausible results";
+    case DeviceFault::kVerification: return "verification mismatch";
   }
   return "?";
 }
@@ -266,10 +311,24 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
   b.left_base = 0;
   b.right_base = b.inputWords();
   b.result_base = 2 * b.inputWords();
-  // Upload (the device is idle: the SRAM is ours).
-  for (int i = 0; i < band.input_rows; ++i) {
-    packRow(left.ptr<uint8_t>(band.input_first + i), W, m.sram + b.left_base + i * b.stride);
-    packRow(right.ptr<uint8_t>(band.input_first + i), W, m.sram + b.right_base + i * b.stride);
+  // Upload (the device is idle: the SRAM is ours), each row packed here and copied through the
+  // checksums the device's sweeps will give (INPUT_CHECKSUM_*): in sweep order, the rows the
+  // sweeps read twice at the band's edges summed twice.
+  const cv::Mat* images[2] = {&left, &right};
+  const uint32_t bases[2] = {b.left_base, b.right_base};
+  Fletcher32 input_sums[2];
+  for (int v = 0; v < 2; ++v) packed_[v].resize(b.stride);
+  for (int k = 0, packed = -1; k < b.sweeps(); ++k) {
+    const int i = b.sweepRow(k);
+    for (int v = 0; v < 2; ++v) {
+      if (i == packed) {
+        input_sums[v].add(packed_[v].data(), rowWords(W));
+        continue;
+      }
+      packRow(images[v]->ptr<uint8_t>(band.input_first + i), W, packed_[v].data());
+      input_sums[v].addCopying(packed_[v].data(), rowWords(W), m.sram + bases[v] + i * b.stride);
+    }
+    packed = i;
   }
   if (stale_interrupts_) link_->drainInterrupts();  // left by a run that outlived its timeout
   stale_interrupts_ = true;  // until this run ends as it should
@@ -309,7 +368,23 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
               std::to_string(frame_id);
     return DeviceFault::kFrameId;
   }
-  report->cycles += m.read32(reg::CYCLES_LO);
+  if (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != input_sums[0].value() ||
+      m.read32(reg::INPUT_CHECKSUM_RIGHT_LO) != input_sums[1].value()) {
+    *reason = "band " + std::to_string(index) + " was matched from input other than the host uploaded (" +
+              (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != input_sums[0].value() ? "left" : "right") +
+              " input checksum)";
+    return DeviceFault::kInputChecksum;
+  }
+  // CYCLES as the timing model gives them (the RTL is within 2 % of it): anything far off is
+  // not a core that ran this band.
+  const uint32_t cycles = m.read32(reg::CYCLES_LO);
+  const double modelled = static_cast<double>(runTiming(b).cycles);
+  if (cycles < 0.75 * modelled || cycles > 1.25 * modelled) {
+    *reason = "band " + std::to_string(index) + " reports " + std::to_string(cycles) + " cycles; the timing model gives " +
+              std::to_string(static_cast<uint64_t>(modelled));
+    return DeviceFault::kImplausible;
+  }
+  report->cycles += cycles;
   report->bus_words += 2 * static_cast<uint64_t>(b.inputWords()) + b.resultWords() + kRegisterAccessesPerRun;
   const double reading = threadCpuMs();
   report->drive_cpu_ms += reading - started;
@@ -320,10 +395,13 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
   row_.resize(row_words);
   Fletcher32 sum;
   std::chrono::steady_clock::duration converting{};  // the conversions' share, by the clock
+  bool plausible = true;
   for (int j = 0; j < band.output_rows; ++j) {
     sum.addCopying(m.sram + b.result_base + result::wordOffset(j, 0, b.result_words, W, 0), row_words,
                    row_.data());
     const auto converted = std::chrono::steady_clock::now();
+    plausible = plausible && checkResultRow(row_.data(), W, b.window, b.min_disparity, b.range, b.prefilter,
+                                            b.prefilter_cap, b.result_words);
     convertRow(row_.data(), band.output_first + j, W, o, e);
     converting += std::chrono::steady_clock::now() - converted;
   }
@@ -332,6 +410,10 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
   if (sum.value() != m.read32(reg::RESULT_CHECKSUM_LO)) {
     *reason = "band " + std::to_string(index) + " read back with a checksum that is not the device's";
     return DeviceFault::kChecksum;
+  }
+  if (!plausible) {
+    *reason = "band " + std::to_string(index) + " holds result words no correct core gives (fields out of range)";
+    return DeviceFault::kImplausible;
   }
   return DeviceFault::kNone;
 }

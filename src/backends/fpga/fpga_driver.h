@@ -48,6 +48,15 @@ constexpr int kMaxBands = 1 << 6;
 void refineSubpixelRow(const int16_t* best, const Cost* best_cost, const uint16_t* minus, const uint16_t* plus,
                        Subpixel method, int16_t* disparity, int n);
 
+// Whether a result row's words (RESULT_WORDS planes of `width` words, as read back) are what
+// a correct core gives for a band of `width` columns with these geometry registers: each index
+// field within RANGE and naming a candidate (the pixel's and the matched column's windows
+// inside the row), a best wherever a second best or right view is, costs within the
+// window's largest sum, the best no larger than the second best and the neighbour costs.
+// Anything else (a lying device) would send the evidence's disparities outside the image.
+bool checkResultRow(const uint16_t* words, int width, int window, int min_disparity, int range, int prefilter,
+                    int prefilter_cap, int result_words);
+
 // What went wrong with the device during a frame.
 enum class DeviceFault {
   kNone,
@@ -56,7 +65,11 @@ enum class DeviceFault {
   kFrameId,      // the results are of another run
   kChecksum,     // the results read back do not match the device's checksum
   kGone,         // nobody serves the device any more
+  kInputChecksum,  // the device matched input other than the host uploaded (INPUT_CHECKSUM_*)
+  kImplausible,    // result words or CYCLES no correct core gives (out-of-range fields, ...)
+  kVerification,   // pixels recomputed on the host differ from the device's (FpgaBackend)
 };
+constexpr int kDeviceFaultKinds = 9;
 const char* toString(DeviceFault fault);
 
 // Device time of a frame, from the device's CYCLES and the bus transfers of the host.
@@ -71,6 +84,9 @@ struct FrameReport {
   double drive_cpu_ms = 0, read_back_cpu_ms = 0, convert_ms = 0;
   double modelledSeconds() const;
 };
+
+// CPU time of the calling thread, ms.
+double threadCpuMs();
 
 class FpgaDriver {
  public:
@@ -87,7 +103,9 @@ class FpgaDriver {
   // Matches 8-bit grey images (not prefiltered: the device applies options.prefilter) of the
   // same size, width within limits::kMaxWidth, into every plane of `evidence` but texture
   // and the small-window disparity. Each band must end within `timeout_s`. On a fault,
-  // returns it (and `reason`); `evidence` is then incomplete.
+  // returns it (and `reason`); `evidence` is then incomplete. The device is not trusted:
+  // its input checksums must be those of the upload, and its result words and CYCLES what a
+  // correct core can give (checkResultRow()), whatever it wrote.
   DeviceFault match(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
                     double timeout_s, MatchingEvidence* evidence, std::string* reason, FrameReport* report);
 
@@ -100,6 +118,7 @@ class FpgaDriver {
   uint16_t frame_number_ = 0;
   bool stale_interrupts_ = true;  // an interrupt may be pending from an earlier run
   std::vector<uint16_t> row_;  // a result row's words, read back
+  std::vector<uint16_t> packed_[2];  // an input row of each image, packed for the upload
 };
 
 }  // namespace fpga

@@ -6,7 +6,7 @@
 // pairs on it. Runs until SIGINT or SIGTERM (then removes the files), or until an injected
 // exit fault ends it as a vanishing device would (leaving them).
 //
-//   fpga_emulator --device shm:NAME [--core model|verilator] [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|camera-stop:N|identity]...
+//   fpga_emulator --device shm:NAME [--core model|verilator] [--inject hang:N|checksum:N|bitflip:N|garbage:N|input:N|cycles:N|slow:MS|exit:N|camera-stop:N|identity]...
 //                 [--camera-left GLOB --camera-right GLOB] [--camera-rate HZ] [--camera-skew-us US] [--no-cameras]
 #include <algorithm>
 #include <cerrno>
@@ -37,13 +37,15 @@ void onSignal(int) { g_stop = 1; }
 int usage(const std::string& problem) {
   std::cerr << "fpga_emulator: " << problem << "\n"
             << "usage: fpga_emulator --device shm:NAME [--core model|verilator]\n"
-               "                     [--inject hang:N|checksum:N|bitflip:N|slow:MS|exit:N|camera-stop:N|identity]...\n"
+               "                     [--inject hang:N|checksum:N|bitflip:N|garbage:N|input:N|cycles:N|slow:MS|exit:N|camera-stop:N|identity]...\n"
                "                     [--camera-left GLOB --camera-right GLOB] [--camera-rate HZ]\n"
                "                     [--camera-skew-us US] [--no-cameras]\n"
                "Serves the FPGA stereo device on /dev/shm/NAME for the driver's shm:NAME link.\n"
                "--core: the device model computes the bands (model, the default) or the RTL\n"
                "core hw/rtl/stereo_sad_core.v under Verilator does, cycle by cycle (verilator).\n"
                "Faults (repeatable) act on every N-th frame; exit ends the process mid-frame;\n"
+               "garbage returns random result words under a valid checksum, input changes input\n"
+               "words in SRAM before the core reads them, cycles reports a random CYCLES;\n"
                "camera-stop:N silences the cameras after N frames. The cameras deliver grey image\n"
                "files (sorted, looped) or, without files, a moving test pattern, at HZ (30) with\n"
                "the right camera US microseconds after the left (0); --no-cameras: none wired.\n";

@@ -15,7 +15,10 @@ class ModelCore : public SadCore {
     CoreRun r;
     r.error = checkBand(band);
     if (r.error != error::NONE) return r;
-    r.checksum = runSadCore(band, sram_, &scratch_);
+    const CoreChecksums sums = runSadCore(band, sram_, &scratch_);
+    r.checksum = sums.result;
+    r.input_left = sums.input_left;
+    r.input_right = sums.input_right;
     r.cycles = static_cast<uint32_t>(runTiming(band).cycles);
     return r;
   }
@@ -40,8 +43,11 @@ class RtlCore : public SadCore {
     const uint16_t status = core_.busRead(reg::STATUS);
     r.error = (status & bits::STATUS_ERROR) ? static_cast<uint16_t>((status >> bits::STATUS_ERROR_CODE_SHIFT) & 0xFF)
                                             : static_cast<uint16_t>(error::NONE);
-    r.checksum = core_.busRead(reg::RESULT_CHECKSUM_LO) | (uint32_t(core_.busRead(reg::RESULT_CHECKSUM_HI)) << 16);
-    r.cycles = core_.busRead(reg::CYCLES_LO) | (uint32_t(core_.busRead(reg::CYCLES_HI)) << 16);
+    auto read32 = [this](uint32_t lo) { return core_.busRead(lo) | (uint32_t(core_.busRead(lo + 1)) << 16); };
+    r.checksum = read32(reg::RESULT_CHECKSUM_LO);
+    r.input_left = read32(reg::INPUT_CHECKSUM_LEFT_LO);
+    r.input_right = read32(reg::INPUT_CHECKSUM_RIGHT_LO);
+    r.cycles = read32(reg::CYCLES_LO);
     core_.busWrite(reg::CONTROL, bits::CONTROL_IRQ_ACK);
     return r;
   }

@@ -24,6 +24,7 @@ const char* toString(CoreKind kind);
 struct CoreRun {
   uint16_t error = 0;     // error::NONE, or why the core refused the band
   uint32_t checksum = 0;  // RESULT_CHECKSUM
+  uint32_t input_left = 0, input_right = 0;  // INPUT_CHECKSUM_LEFT, INPUT_CHECKSUM_RIGHT
   uint32_t cycles = 0;    // CYCLES
 };
 

@@ -57,17 +57,20 @@ struct Selector {
   }
 };
 
-// Unpacks band row `i` of the image at `base` (two pixels a word, even column low byte).
-void readRow(const uint16_t* sram, uint32_t base, int stride, int i, int width, int* out) {
+// Unpacks band row `i` of the image at `base` (two pixels a word, even column low byte),
+// each word through `sum` as it is read.
+void readRow(const uint16_t* sram, uint32_t base, int stride, int i, int width, int* out, Fletcher32* sum) {
   const uint16_t* words = sram + base + static_cast<uint32_t>(i) * stride;
   for (int x = 0; x < width; x += 2) {
     const uint16_t w = words[x / 2];
+    sum->add(w);
     out[x] = w & 0xFF;
     if (x + 1 < width) out[x + 1] = w >> 8;
   }
 }
 
 }  // namespace
+
 
 uint16_t checkBand(const BandRegisters& b) {
   if (b.window < limits::kMinWindow || b.window > limits::kMaxWindow || b.window % 2 == 0) {
@@ -100,7 +103,7 @@ uint16_t checkBand(const BandRegisters& b) {
   return error::NONE;
 }
 
-uint32_t runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch* s) {
+CoreChecksums runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch* s) {
   const int W = b.width, H = b.height, r = b.window / 2, window = b.window, D = b.range;
   const int dmin = b.min_disparity, cap = b.prefilter_cap;
   s->raw_rows.assign(static_cast<size_t>(2) * 3 * W, 0);
@@ -115,15 +118,20 @@ uint32_t runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch* s) {
                            {s->filtered_rows.data() + static_cast<size_t>(window) * W, window, W}};
   const uint32_t bases[2] = {b.left_base, b.right_base};
 
-  // Row reader and prefilter: band rows arrive in order; filtered row i needs raw rows
-  // i-1, i, i+1 (repeated at the band's edges).
-  int next_raw = clampRow(b.output_first_row - r - 1, H);
+  // Row reader and prefilter: sweep k reads band row first - r - 1 + k (repeated at the band's
+  // edges); filtered row i needs raw rows i-1, i, i+1, the last of them read by sweep
+  // i + 2 - (first - r).
+  Fletcher32 input_sums[2];
+  int next_sweep = 0;
   int next_filtered = b.output_first_row - r;
   auto filterUpTo = [&](int last) {
     for (; next_filtered <= last; ++next_filtered) {
       const int i = next_filtered;
-      for (; next_raw <= clampRow(i + 1, H); ++next_raw) {
-        for (int v = 0; v < 2; ++v) readRow(sram, bases[v], b.stride, next_raw, W, raw[v].row(next_raw));
+      for (; next_sweep <= i + 2 - (b.output_first_row - r); ++next_sweep) {
+        const int source = b.sweepRow(next_sweep);
+        for (int v = 0; v < 2; ++v) {
+          readRow(sram, bases[v], b.stride, source, W, raw[v].row(source), &input_sums[v]);
+        }
       }
       for (int v = 0; v < 2; ++v) {
         const int* above = raw[v].row(clampRow(i - 1, H));
@@ -143,6 +151,7 @@ uint32_t runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch* s) {
     }
   };
 
+  Fletcher32 checksum;  // of the result words, at the writer's port
   for (int j = 0; j < b.output_rows; ++j) {
     const int y = b.output_first_row + j;
     filterUpTo(y + r);
@@ -210,16 +219,23 @@ uint32_t runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch* s) {
             static_cast<uint16_t>((s->right_index[x] + 1) << result::RIGHT_RIGHT_INDEX_SHIFT);
       }
     }
-    // The writer: the row's words to the row's planes in SRAM.
+    // The writer: the row's words to the row's planes in SRAM, in address order, each through
+    // the checksum unit on the writer's port as it goes out (what the SRAM holds afterwards is
+    // not read again: a word changed there later is the host's checksum mismatch).
     for (int k = 0; k < b.result_words; ++k) {
       uint16_t* out = sram + b.result_base + result::wordOffset(j, k, b.result_words, W, 0);
-      for (int x = 0; x < W; ++x) out[x] = s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel + k];
+      for (int x = 0; x < W; ++x) {
+        const uint16_t word = s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel + k];
+        checksum.add(word);
+        out[x] = word;
+      }
     }
   }
-  // The checksum unit reads the results back in address order.
-  Fletcher32 checksum;
-  checksum.add(sram + b.result_base, b.resultWords());
-  return checksum.value();
+  CoreChecksums sums;
+  sums.result = checksum.value();
+  sums.input_left = input_sums[0].value();
+  sums.input_right = input_sums[1].value();
+  return sums;
 }
 
 }  // namespace fpga

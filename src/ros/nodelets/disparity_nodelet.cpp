@@ -132,10 +132,10 @@ void DisparityNodelet::loadBackend(const std::string& name) {
                                                             "embedded_stereo::StereoBackend"));
     backend_ = loader_->createUniqueInstance(name);
     // The backend's own settings, as far as they are given (the FPGA backend's device,
-    // fallback, device_timeout).
+    // fallback, device_timeout, verify_pixels).
     BackendSettings settings;
     ros::NodeHandle& private_nh = getPrivateNodeHandle();
-    for (const char* key : {"device", "fallback", "device_timeout"}) {
+    for (const char* key : {"device", "fallback", "device_timeout", "verify_pixels"}) {
       XmlRpc::XmlRpcValue value;
       if (!private_nh.getParam(key, value)) continue;
       if (value.getType() == XmlRpc::XmlRpcValue::TypeString) {
