@@ -165,6 +165,40 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
                 c.height, c.disparity_range, c.window_size, c.window_size,
                 statusValue(status, "modelled hardware frame rate (Hz)").c_str(),
                 s.ok() ? statusValue(measured, "modelled hardware frame rate (Hz)").c_str() : "0", host_ms);
+    // The compact mode: the case's checks on the device (the defaults: left-right and
+    // uniqueness; plain SAD: none), one word a pixel back; host CPU of the whole
+    // computeCompact(), the sample included.
+    ConfidenceOptions checks;
+    checks.left_right_check = checks.uniqueness_check = c.defaults;
+    FpgaBackend compact;
+    Status cs = compact.initialize({{"device", "shm:" + name}, {"fallback", "none"}, {"device_timeout", "10"}});
+    if (cs.ok()) cs = compact.configure(o);
+    std::vector<double> compact_host;
+    cv::Mat compact_disparity;
+    std::string producer;
+    for (int i = 0; i < repeat + 2 && cs.ok(); ++i) {
+      const double t0 = threadCpuMs();
+      cs = compact.computeCompact(left, right, checks, &compact_disparity, &producer);
+      if (i >= 2) compact_host.push_back(threadCpuMs() - t0);
+    }
+    FpgaBackend compact_rtl;
+    if (cs.ok()) cs = compact_rtl.initialize({{"device", "verilator"}, {"fallback", "none"}, {"device_timeout", "60"}});
+    if (cs.ok()) cs = compact_rtl.configure(o);
+    if (cs.ok()) cs = compact_rtl.computeCompact(left, right, checks, &compact_disparity, &producer);
+    if (!cs.ok()) {
+      std::printf("  %-28s | compact mode failed: %s\n", c.label, cs.message().c_str());
+      continue;
+    }
+    const double compact_ms = median(compact_host);
+    std::printf("  %-28s | %9s %5s ms %5s ms | compact: one word a pixel; host %.2f ms, %.1f%% of cpu 1t\n",
+                "  compact", statusValue(compact.status(), "modelled hardware frame rate (Hz)").c_str(),
+                statusValue(compact.status(), "modelled device time (ms)").c_str(),
+                statusValue(compact.status(), "modelled CPU bus time (ms)").c_str(), compact_ms,
+                100.0 * compact_ms / one_ms);
+    std::printf("fpga_fps: %dx%d/%d/%dx%d compact upload modelled=%s rtl=%s host_ms=%.3f part=xc3s500e\n", c.width,
+                c.height, c.disparity_range, c.window_size, c.window_size,
+                statusValue(compact.status(), "modelled hardware frame rate (Hz)").c_str(),
+                statusValue(compact_rtl.status(), "modelled hardware frame rate (Hz)").c_str(), compact_ms);
   }
 }
 

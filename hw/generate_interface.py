@@ -109,11 +109,17 @@ def cpp(spec):
             f"constexpr int kSweepOverheadCycles = {t['sweep_overhead_cycles']};",
             f"constexpr int kPassOverheadCycles = {t['pass_overhead_cycles']};",
             f"constexpr int kWriteOverheadCycles = {t['write_overhead_cycles']};",
+            f"constexpr int kCompactWriteOverheadCycles = {t['compact_write_overhead_cycles']};",
             "}  // namespace timing", "", "// Bands and results in SRAM.", "namespace result {",
             f"constexpr int kPixelsPerWord = {mem['pixels_per_word']};",
             f"constexpr int kWordsPerPixel = {mem['result_words_per_pixel']};",
             f"constexpr int kWordsWithoutNeighbourCosts = {mem['result_words_without_neighbour_costs']};",
             f"constexpr uint16_t kNoCost = {mem['no_cost']:#06x};",
+            "// RESULT_WORDS 1: the compact word (memory.compact_word).",
+            "constexpr int kCompactWords = 1;",
+            f"constexpr int kCompactSubpixelScale = {mem['compact_word']['subpixel_scale']};",
+            f"constexpr uint16_t kCompactInvalid = {mem['compact_word']['invalid_disparity']:#06x};",
+            f"constexpr int kUniquenessOne = {mem['compact_word']['uniqueness_one']};",
             "// Word `word` of pixel x in result row `row` of a run WIDTH `width` pixels wide with",
             "// RESULT_WORDS `words`, from RESULT_BASE.",
             "constexpr uint32_t wordOffset(uint32_t row, uint32_t word, uint32_t words, uint32_t width, uint32_t x) {",
@@ -169,6 +175,9 @@ def verilog(spec):
            f"localparam integer ES_RESULT_WORDS = {mem['result_words_per_pixel']};",
            f"localparam integer ES_RESULT_WORDS_WITHOUT_NEIGHBOUR_COSTS = {mem['result_words_without_neighbour_costs']};",
            f"localparam [15:0] ES_NO_COST = 16'h{mem['no_cost']:04X};",
+           f"localparam [15:0] ES_COMPACT_INVALID = 16'h{mem['compact_word']['invalid_disparity']:04X};",
+           f"localparam integer ES_COMPACT_SUBPIXEL_SCALE = {mem['compact_word']['subpixel_scale']};",
+           f"localparam integer ES_UNIQUENESS_ONE = {mem['compact_word']['uniqueness_one']};",
            f"localparam integer ES_CAMERA_MAX_WIDTH = {spec['camera']['max_width']};",
            f"localparam integer ES_CAMERA_MAX_HEIGHT = {spec['camera']['max_height']};",
            f"localparam integer ES_CAMERA_MAX_BUFFERS = {spec['camera']['max_buffers']};",
@@ -217,6 +226,10 @@ def markdown_tables(spec):
             out.append(f"| {w['word']} | `{w['name']}` | 0-15 | {w['description']} |")
         for name, bit, width, desc in fields:
             out.append(f"| {w['word']} | `{w['name']}.{name}` | {bit}-{bit + width - 1} | {desc} |")
+    cw = mem["compact_word"]
+    out += ["", f"The compact word (`RESULT_WORDS` 1, `CAPABILITIES.COMPACT`): one plane of WIDTH words a "
+            f"result row, each the pixel's disparity in 1/{cw['subpixel_scale']} pixel as a signed 16-bit "
+            f"number, `{cw['invalid_disparity']:#06x}` where it has no candidate or fails a check of `CHECKS`."]
     out += ["", "| limit | value |", "| --- | --- |",
             f"| widest row | {lim['max_width']} pixels |",
             f"| windows | odd, {lim['min_window']}..{lim['max_window']} |",

@@ -45,6 +45,7 @@ timing:
   sweep_overhead_cycles: 8     # per sweep beyond a cycle a column: first SRAM answer, the column past the edge
   pass_overhead_cycles: 18     # per pass beyond a cycle a column: shift-register fill, lanes, selector chain, right-view tree
   write_overhead_cycles: 3     # per result row beyond the SRAM's words: pipeline and phase change
+  compact_write_overhead_cycles: 8  # per result row of the compact mode beyond a cycle a pixel: the checks' pipeline
 
 # Registers: offsets in 16-bit words from the start of the device region. access: ro (the
 # host only reads), rw (the host writes, the device reads), wc (write 1 to act; reads 0).
@@ -64,6 +65,7 @@ registers:
       - {name: COST_FLAGS, bit: 7, description: "the minimum-SAD thresholds COST_LOW and COST_HIGH: flags in result word 1"}
       - {name: CAMERA_LEFT, bit: 5, description: "a camera interface for the left camera (registers CAMERA_*); clear: none"}
       - {name: CAMERA_RIGHT, bit: 6, description: "a camera interface for the right camera; stereo capture needs both bits"}
+      - {name: COMPACT, bit: 8, description: "the compact mode: RESULT_WORDS 1, one word a pixel with the checks of CHECKS done on the device"}
   - {name: LIMIT_MAX_WIDTH, offset: 0x03, access: ro, description: "widest input row, pixels (limits.max_width)"}
   - {name: LIMIT_MAX_RANGE, offset: 0x04, access: ro, description: "most disparities per pixel (limits.max_range)"}
   - {name: LIMIT_WINDOWS, offset: 0x05, access: ro, description: "bit k set: window 2k+1 supported"}
@@ -99,7 +101,7 @@ registers:
   - {name: PREFILTER_CAP, offset: 0x13, access: rw, description: "clamp of the x-Sobel response, 1..63"}
   - {name: OUTPUT_FIRST_ROW, offset: 0x14, access: rw, description: "first band row with results; the window (and the prefilter's row above and below) must stay inside the band: the prefilter repeats the band's first and last rows, which is right only at the image's own edges"}
   - {name: OUTPUT_ROWS, offset: 0x15, access: rw, description: "band rows with results"}
-  - {name: RESULT_WORDS, offset: 0x16, access: rw, description: "result words a pixel: 6, or 4 without the neighbour costs (words 4 and 5; the host needs them for subpixel refinement only)"}
+  - {name: RESULT_WORDS, offset: 0x16, access: rw, description: "result words a pixel: 6, or 4 without the neighbour costs (words 4 and 5; the host needs them for subpixel refinement only), or 1: the compact word (memory.compact_word; CAPABILITIES.COMPACT)"}
   - {name: LEFT_BASE_LO, offset: 0x18, access: rw, description: "SRAM word address of the left band, bits 0-15"}
   - {name: LEFT_BASE_HI, offset: 0x19, access: rw, description: "bits 16-18"}
   - {name: RIGHT_BASE_LO, offset: 0x1A, access: rw, description: "SRAM word address of the right band, bits 0-15"}
@@ -120,6 +122,17 @@ registers:
   - {name: INPUT_CHECKSUM_LEFT_HI, offset: 0x2B, access: ro, description: "bits 16-31"}
   - {name: INPUT_CHECKSUM_RIGHT_LO, offset: 0x2C, access: ro, description: "the same of the right input words, bits 0-15"}
   - {name: INPUT_CHECKSUM_RIGHT_HI, offset: 0x2D, access: ro, description: "bits 16-31"}
+  - name: CHECKS
+    offset: 0x2E
+    access: rw
+    description: "what the compact mode (RESULT_WORDS 1) does to each pixel before its word is written; ignored otherwise"
+    fields:
+      - {name: LEFT_RIGHT, bit: 0, description: "invalid unless the right view at x - d exists and is within LR_MAX_DIFF of d"}
+      - {name: UNIQUENESS, bit: 1, description: "invalid if a second best exists and SECOND_COST x 4096 < BEST_COST x (4096 + UNIQUENESS_RATIO)"}
+      - {name: COST_THRESHOLDS, bit: 2, description: "invalid if the best cost is below COST_LOW or above COST_HIGH"}
+      - {name: SUBPIXEL, bit: 4, width: 2, description: "0 integer disparities, 1 equiangular, 2 parabola: the CPU backend's refineSubpixel() in integers"}
+  - {name: LR_MAX_DIFF, offset: 0x2F, access: rw, description: "the left-right check's tolerance, pixels (0..255)"}
+  - {name: UNIQUENESS_RATIO, offset: 0x30, access: rw, description: "the uniqueness ratio in steps of 1/4096 (0..40960: ratios 0..10)"}
 
   # The camera interfaces (thesis 2.6: both cameras wired to the FPGA, which listens to their
   # PCLK, HSYNC, VSYNC and Y0-Y7): a block of its own beside the core. It writes each pair of
@@ -185,6 +198,7 @@ error_codes:
   - {name: BAD_CAMERA_FORMAT, value: 8, description: "camera: CAMERA_FORMAT not a format the interfaces have"}
   - {name: SIGNAL_LOST, value: 9, description: "camera: no frame start from a camera for camera.signal_timeout_cycles"}
   - {name: FRAME_SIZE, value: 10, description: "camera: a camera delivered a frame of another size than CAMERA_WIDTH x CAMERA_HEIGHT"}
+  - {name: BAD_CHECKS, value: 11, description: "CHECKS, LR_MAX_DIFF or UNIQUENESS_RATIO out of range in the compact mode"}
 
 # The band in SRAM and the results, per output pixel. Each result row is RESULT_WORDS planes
 # of WIDTH words, one per result word: word k of pixel x in result row j is at
@@ -196,6 +210,13 @@ memory:
   result_words_per_pixel: 6    # planes of WIDTH words in each result row (RESULT_WORDS 6)
   result_words_without_neighbour_costs: 4  # RESULT_WORDS 4: words 0-3 only
   no_cost: 0xFFFF              # a cost word that holds no candidate
+  # RESULT_WORDS 1: one word a pixel, the disparity in 1/16 pixel (the CPU backend's
+  # kSubpixelScale) as a signed 16-bit number, or invalid_disparity where the pixel has no
+  # candidate or fails a check of CHECKS. One plane of WIDTH words a result row.
+  compact_word:
+    subpixel_scale: 16
+    invalid_disparity: 0x8000
+    uniqueness_one: 4096
   result_words:
     - name: INDICES
       word: 0

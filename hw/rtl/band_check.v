@@ -14,6 +14,7 @@ module band_check #(
   input  wire        clk,
   input  wire [15:0] width, height, stride, window, min_disparity, range, prefilter,
   input  wire [15:0] prefilter_cap, output_first_row, output_rows, result_words,
+  input  wire [15:0] checks, lr_max_diff, uniqueness_ratio,
   input  wire [31:0] left_base, right_base, result_base,
   output reg  [7:0]  code
 );
@@ -34,7 +35,8 @@ module band_check #(
     input_words <= stride * height;
     row_pixels <= output_rows * width;
   end
-  wire [34:0] result_words_total = result_words == 16'd6 ? {3'd0, row_pixels} * 35'd6 : {1'b0, row_pixels, 2'b00};
+  wire [34:0] result_words_total = result_words == 16'd6 ? {3'd0, row_pixels} * 35'd6
+                                 : result_words == 16'd1 ? {3'd0, row_pixels} : {1'b0, row_pixels, 2'b00};
 
   /* verilator lint_off UNUSEDSIGNAL */
   wire [16:0] half = {1'b0, width} + 17'd1;
@@ -53,7 +55,15 @@ module band_check #(
                    dmax > MAX_DMAX;
   wire bad_prefilter = prefilter > 16'd1 ||
                        (prefilter == 16'd1 && (prefilter_cap < 16'd1 || prefilter_cap > 16'd63));
-  wire bad_result_words = result_words != WORDS_ALL && result_words != WORDS_FEW;
+  wire bad_result_words = result_words != WORDS_ALL && result_words != WORDS_FEW && result_words != 16'd1;
+  // The compact mode's checks: the fields CHECKS has, a subpixel method 0..2, a tolerance of at
+  // most 255 pixels and a uniqueness ratio of at most 10.
+  /* verilator lint_off WIDTH */
+  localparam [15:0] MAX_RATIO = 10 * ES_UNIQUENESS_ONE;
+  /* verilator lint_on WIDTH */
+  wire bad_checks = result_words == 16'd1 &&
+                    ((checks & ~16'h0037) != 16'd0 || checks[5:4] == 2'd3 || lr_max_diff > 16'd255 ||
+                     uniqueness_ratio > MAX_RATIO);
 
   function within_sram(input [31:0] base, input [34:0] words);
     within_sram = {3'd0, base} + words <= SRAM35;
@@ -73,6 +83,7 @@ module band_check #(
           : bad_range        ? ES_ERROR_BAD_RANGE
           : bad_prefilter    ? ES_ERROR_BAD_PREFILTER
           : bad_result_words ? ES_ERROR_BAD_RESULT_WORDS
+          : bad_checks       ? ES_ERROR_BAD_CHECKS
           : bad_memory       ? ES_ERROR_BAD_MEMORY
                              : ES_ERROR_NONE;
   end

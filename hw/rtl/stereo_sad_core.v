@@ -67,7 +67,7 @@ module stereo_sad_core (
   reg [15:0] r_frame_id, r_result_frame_id, r_width, r_height, r_stride, r_window, r_min_disparity;
   reg [15:0] r_range, r_prefilter, r_prefilter_cap, r_first_row, r_rows, r_result_words, r_scratch;
   reg [15:0] r_left_lo, r_left_hi, r_right_lo, r_right_hi, r_result_lo, r_result_hi;
-  reg [15:0] r_cost_low, r_cost_high;
+  reg [15:0] r_cost_low, r_cost_high, r_checks, r_lr_max_diff, r_uniqueness_ratio;
   reg [15:0] r_runs_done, r_runs_failed, r_resets;
   reg [31:0] r_checksum, r_cycles, r_input_left, r_input_right;
   reg        irq_enable, st_busy, st_done, st_error, st_irq;
@@ -78,6 +78,7 @@ module stereo_sad_core (
   // The run's copy of the registers, latched at START.
   reg [15:0] w_width, w_height, w_stride, w_window, w_min_disparity, w_range, w_prefilter, w_cap;
   reg [15:0] w_first_row, w_rows, w_result_words, w_frame_id, w_cost_low, w_cost_high;
+  reg [15:0] w_checks, w_lr_max_diff, w_uniqueness_ratio;
   reg [31:0] w_left, w_right, w_result;
   wire [7:0] check_code;
   band_check #(.MAX_WIDTH(MAX_WIDTH), .MAX_WINDOW(MAX_WINDOW), .MAX_RANGE(MAX_RANGE),
@@ -85,7 +86,8 @@ module stereo_sad_core (
     .clk(clk), .width(w_width), .height(w_height), .stride(w_stride), .window(w_window),
     .min_disparity(w_min_disparity), .range(w_range), .prefilter(w_prefilter),
     .prefilter_cap(w_cap), .output_first_row(w_first_row), .output_rows(w_rows),
-    .result_words(w_result_words), .left_base(w_left), .right_base(w_right),
+    .result_words(w_result_words), .checks(w_checks), .lr_max_diff(w_lr_max_diff),
+    .uniqueness_ratio(w_uniqueness_ratio), .left_base(w_left), .right_base(w_right),
     .result_base(w_result), .code(check_code));
 
   // Geometry of the run in the widths the datapath uses (valid once checked).
@@ -518,7 +520,7 @@ module stereo_sad_core (
   assign write_address = out_address;
   assign write_data = out_data;
   assign write_two = out_two;
-  assign write_done = phase == S_WRITE && !phase_start && wr_issued_all && !a_valid &&
+  assign write_done = phase == S_WRITE && !phase_start && wr_issued_all && !a_valid && !compact_busy &&
                       (!out_valid || write_ready);
   wire [31:0] checksum_value;
   fletcher32_unit checksum (
@@ -548,6 +550,61 @@ module stereo_sad_core (
   wire [10:0] a_x1 = {a_pair, 1'b1};
   wire a_pixel0 = a_x0 >= {8'd0, radius} && a_x0 <= width - 11'd1 - {8'd0, radius};
   wire a_pixel1 = a_x1 >= {8'd0, radius} && a_x1 <= width - 11'd1 - {8'd0, radius};
+
+  // ---------------------------------------------------------------- compact writer
+  // RESULT_WORDS 1: a pixel a cycle through k1 (its selector state read), k2 (the right view at
+  // x - d read; the checks of CHECKS and the subpixel quotient's operands), k3..k5 (the
+  // quotient floor((2|num| + den) / (2 den)), saturated at 8, a bit a stage) to one word.
+  wire        compact = result_words == 3'd1;
+  reg  [10:0] cw_x;                          // next pixel whose state is read
+  reg         k1_valid, k2_valid, k3_valid, k4_valid, k5_valid;
+  reg  [10:0] k1_x;
+  wire [95:0] k1_state = k1_x[0] ? state_q_odd : state_q_even;
+  wire [7:0]  k1_best1 = k1_state[7:0];
+  wire        k1_pixel = k1_x >= {8'd0, radius} && k1_x <= width - 11'd1 - {8'd0, radius};
+  wire signed [CB-1:0] k1_d = dmin + $signed({4'd0, k1_best1}) - 1;
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire signed [CB-1:0] k1_xr = $signed({1'b0, k1_x}) - k1_d;   // a candidate column where there is a best
+  /* verilator lint_on UNUSEDSIGNAL */
+  /* verilator lint_off UNUSEDSIGNAL */
+  reg  [95:0] k2_state;                      // {last (unused here), plus, minus, second cost, cost, second1, best1}
+  /* verilator lint_on UNUSEDSIGNAL */
+  reg         k2_has_best, k2_xr_odd;
+  reg  signed [CB-1:0] k2_d;
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire [23:0] k2_view = k2_xr_odd ? right_q_odd : right_q_even;   // {cost (unused here), index1}
+  /* verilator lint_on UNUSEDSIGNAL */
+  wire [7:0]  k2_best1 = k2_state[7:0], k2_second1 = k2_state[15:8], k2_view1 = k2_view[7:0];
+  wire [15:0] k2_cost = k2_state[31:16], k2_second_cost = k2_state[47:32];
+  wire [15:0] k2_minus = k2_state[63:48], k2_plus = k2_state[79:64];
+  wire signed [8:0] k2_lr = $signed({1'b0, k2_view1}) - $signed({1'b0, k2_best1});
+  wire [8:0]  k2_lr_abs = k2_lr < 0 ? -k2_lr : k2_lr;
+  wire        k2_lr_fail = w_checks[ES_CHECKS_LEFT_RIGHT_BIT] &&
+                           (k2_view1 == 8'd0 || {7'd0, k2_lr_abs} > w_lr_max_diff);
+  wire [15:0] k2_factor = 16'd4096 + w_uniqueness_ratio;  // at most 45056
+  wire [31:0] k2_scaled_best = k2_cost * k2_factor;
+  wire        k2_unique_fail = w_checks[ES_CHECKS_UNIQUENESS_BIT] && k2_second1 != 8'd0 &&
+                               {4'd0, k2_second_cost, 12'd0} < k2_scaled_best;
+  wire        k2_cost_fail = w_checks[ES_CHECKS_COST_THRESHOLDS_BIT] &&
+                             (k2_cost < w_cost_low || k2_cost > w_cost_high);
+  wire [1:0]  method = w_checks[ES_CHECKS_SUBPIXEL_BIT +: 2];
+  // The neighbours' costs are at least the best's (it is their minimum): the operands are
+  // unsigned, den = 2 (max(cm, cp) - c) (equiangular) or 2 (cm + cp - 2c) (parabola), below
+  // 2^18; num = 16 (cm - cp), |num| below 2^20; the dividend 2 |num| + den below 2^22.
+  wire        k2_minus_larger = k2_minus > k2_plus;
+  wire [17:0] k2_den = method == 2'd1 ? {1'b0, (k2_minus_larger ? k2_minus : k2_plus) - k2_cost, 1'b0}
+                                      : {({1'b0, k2_minus} + {1'b0, k2_plus} - {k2_cost, 1'b0}), 1'b0};
+  wire [15:0] k2_step = k2_minus_larger ? k2_minus - k2_plus : k2_plus - k2_minus;   // |cm - cp|
+  wire        k2_refine = method != 2'd0 && k2_minus != NONE && k2_plus != NONE && k2_den != 18'd0;
+  reg         k3_ok, k4_ok, k5_ok, k3_refine, k4_refine, k5_refine, k3_negative, k4_negative, k5_negative;
+  reg  signed [15:0] k3_base, k4_base, k5_base;
+  reg  [22:0] k3_n, k4_n, k5_n;              // the dividend left
+  reg  [18:0] k3_d2, k4_d2, k5_d2;           // 2 den
+  reg  [3:0]  k4_q, k5_q;
+  wire [3:0]  k5_quotient = k5_q + (k5_n >= {4'd0, k5_d2} && k5_q != 4'd8 ? 4'd1 : 4'd0);
+  wire signed [15:0] k5_offset = k5_refine ? (k5_negative ? -$signed({12'd0, k5_quotient}) : $signed({12'd0, k5_quotient})) : 16'sd0;
+  wire [15:0] k5_word = k5_ok ? k5_base + k5_offset : ES_COMPACT_INVALID;
+  wire        compact_busy = k1_valid || k2_valid || k3_valid || k4_valid || k5_valid;
 
   // ---------------------------------------------------------------- RAM ports by phase
   always @* begin
@@ -598,9 +655,9 @@ module stereo_sad_core (
       end
       S_WRITE: begin
         st_read = writer_enable;
-        st_read_address = wr_pair[8:0];
+        st_read_address = compact ? cw_x[9:1] : wr_pair[8:0];
         rv_read = writer_enable;
-        rv_read_address = wr_pair[8:0];
+        rv_read_address = compact ? k1_xr[9:1] : wr_pair[8:0];
       end
       default: begin
       end
@@ -627,6 +684,7 @@ module stereo_sad_core (
       r_result_words <= 16'd0; r_scratch <= 16'd0;
       r_left_lo <= 16'd0; r_left_hi <= 16'd0; r_right_lo <= 16'd0; r_right_hi <= 16'd0;
       r_result_lo <= 16'd0; r_result_hi <= 16'd0; r_cost_low <= 16'd0; r_cost_high <= 16'd0;
+      r_checks <= 16'd0; r_lr_max_diff <= 16'd0; r_uniqueness_ratio <= 16'd0;
       r_runs_done <= 16'd0; r_runs_failed <= 16'd0; r_resets <= 16'd0;
       r_checksum <= 32'd0; r_cycles <= 32'd0; r_input_left <= 32'd0; r_input_right <= 32'd0;
       pending <= 5'd0; discard <= 5'd0; answer_right <= 1'b0;
@@ -658,6 +716,9 @@ module stereo_sad_core (
           ES_REG_SCRATCH: r_scratch <= bus_write_data;
           ES_REG_COST_LOW: r_cost_low <= bus_write_data;
           ES_REG_COST_HIGH: r_cost_high <= bus_write_data;
+          ES_REG_CHECKS: r_checks <= bus_write_data;
+          ES_REG_LR_MAX_DIFF: r_lr_max_diff <= bus_write_data;
+          ES_REG_UNIQUENESS_RATIO: r_uniqueness_ratio <= bus_write_data;
           default: begin
           end
         endcase
@@ -682,6 +743,7 @@ module stereo_sad_core (
         w_cap <= r_prefilter_cap; w_first_row <= r_first_row; w_rows <= r_rows;
         w_result_words <= r_result_words; w_frame_id <= r_frame_id;
         w_cost_low <= r_cost_low; w_cost_high <= r_cost_high;
+        w_checks <= r_checks; w_lr_max_diff <= r_lr_max_diff; w_uniqueness_ratio <= r_uniqueness_ratio;
         w_left <= {r_left_hi, r_left_lo}; w_right <= {r_right_hi, r_right_lo};
         w_result <= {r_result_hi, r_result_lo};
         phase <= S_CHECK;
@@ -766,6 +828,8 @@ module stereo_sad_core (
         wr_pair <= 10'd0;
         wr_issued_all <= 1'b0;
         a_valid <= 1'b0;
+        cw_x <= 11'd0;
+        k1_valid <= 1'b0; k2_valid <= 1'b0; k3_valid <= 1'b0; k4_valid <= 1'b0; k5_valid <= 1'b0;
         out_valid <= 1'b0;
         left_row_base <= w_left[18:0] + source_clamped * w_stride;
         right_row_base <= w_right[18:0] + source_clamped * w_stride;
@@ -822,7 +886,57 @@ module stereo_sad_core (
         if (!pass_run || pass_done) pass_step <= 12'd0;
         else pass_step <= pass_step + 12'd1;
         // ---- writer
-        if (writer_enable) begin
+        if (writer_enable && compact) begin
+          // issue: pixel cw_x's state is read
+          k1_valid <= !wr_issued_all;
+          k1_x <= cw_x;
+          if (!wr_issued_all) begin
+            if (cw_x + 11'd1 < width) cw_x <= cw_x + 11'd1;
+            else wr_issued_all <= 1'b1;
+          end
+          // k1: the state; the right view at x - d is read
+          k2_valid <= k1_valid;
+          k2_state <= k1_state;
+          k2_has_best <= k1_pixel && k1_best1 != 8'd0;
+          k2_xr_odd <= k1_xr[0];
+          k2_d <= k1_d;
+          // k2: the checks, the quotient's operands, its first bit (8: saturated)
+          k3_valid <= k2_valid;
+          k3_ok <= k2_has_best && !k2_lr_fail && !k2_unique_fail && !k2_cost_fail;
+          k3_refine <= k2_refine;
+          k3_negative <= !k2_minus_larger && k2_minus != k2_plus;  // num = 16 (cm - cp) < 0
+          k3_base <= {k2_d[11:0], 4'd0};  // d x 16
+          k3_n <= {2'd0, k2_step, 5'd0} + {5'd0, k2_den};
+          k3_d2 <= {k2_den, 1'b0};
+          // k3: 8 (saturated) or 4
+          k4_valid <= k3_valid;
+          k4_ok <= k3_ok; k4_refine <= k3_refine; k4_negative <= k3_negative; k4_base <= k3_base;
+          k4_d2 <= k3_d2;
+          if (k3_n >= {1'b0, k3_d2, 3'b000}) begin
+            k4_q <= 4'd8; k4_n <= 23'd0;
+          end else if (k3_n >= {2'd0, k3_d2, 2'b00}) begin
+            k4_q <= 4'd4; k4_n <= k3_n - {2'd0, k3_d2, 2'b00};
+          end else begin
+            k4_q <= 4'd0; k4_n <= k3_n;
+          end
+          // k4: 2
+          k5_valid <= k4_valid;
+          k5_ok <= k4_ok; k5_refine <= k4_refine; k5_negative <= k4_negative; k5_base <= k4_base;
+          k5_d2 <= k4_d2;
+          if (k4_q != 4'd8 && k4_n >= {3'd0, k4_d2, 1'b0}) begin
+            k5_q <= k4_q + 4'd2; k5_n <= k4_n - {3'd0, k4_d2, 1'b0};
+          end else begin
+            k5_q <= k4_q; k5_n <= k4_n;
+          end
+          // k5: 1, and the word goes out
+          out_valid <= k5_valid;
+          if (k5_valid) begin
+            out_two <= 1'b0;
+            out_data <= {16'd0, k5_word};
+            out_address <= next_address;
+            next_address <= next_address + 19'd1;
+          end
+        end else if (writer_enable) begin
           a_valid <= !wr_issued_all;
           a_plane <= wr_plane;
           a_pair <= wr_pair;
@@ -860,7 +974,8 @@ module stereo_sad_core (
                                               16'd1 << ES_CAPABILITIES_RIGHT_VIEW_BIT |
                                               16'd1 << ES_CAPABILITIES_SECOND_BEST_BIT |
                                               16'd1 << ES_CAPABILITIES_NEIGHBOUR_COSTS_BIT |
-                                              16'd1 << ES_CAPABILITIES_COST_FLAGS_BIT;
+                                              16'd1 << ES_CAPABILITIES_COST_FLAGS_BIT |
+                                              16'd1 << ES_CAPABILITIES_COMPACT_BIT;
         ES_REG_LIMIT_MAX_WIDTH: bus_read_data <= MAX_WIDTH16;
         ES_REG_LIMIT_MAX_RANGE: bus_read_data <= MAX_RANGE16;
         ES_REG_LIMIT_WINDOWS: bus_read_data <= windows_mask(MAX_WINDOW);
@@ -900,6 +1015,9 @@ module stereo_sad_core (
         ES_REG_SCRATCH: bus_read_data <= r_scratch;
         ES_REG_COST_LOW: bus_read_data <= r_cost_low;
         ES_REG_COST_HIGH: bus_read_data <= r_cost_high;
+        ES_REG_CHECKS: bus_read_data <= r_checks;
+        ES_REG_LR_MAX_DIFF: bus_read_data <= r_lr_max_diff;
+        ES_REG_UNIQUENESS_RATIO: bus_read_data <= r_uniqueness_ratio;
         default: bus_read_data <= 16'd0;   // the camera block answers its own registers
       endcase
     end

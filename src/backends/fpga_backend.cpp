@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <mutex>
 
 #include "embedded_stereo/backends/cpu_backend.h"
+#include "embedded_stereo/core/confidence_filter.h"
 #include "embedded_stereo/core/sad_matcher.h"
 #include "fpga/device_link.h"
 #include "fpga/fpga_driver.h"
@@ -38,6 +40,26 @@ struct FpgaBackend::State {
   double verify_cpu_ms = 0;  // the last frame's sample
   std::string last_fault;
   fpga::FrameReport last_report;
+
+  // The compact mode's words of the last frame, and the fallback's evidence and filter.
+  cv::Mat compact_words;
+  MatchingEvidence fallback_evidence;
+  ConfidenceFilter fallback_filter;
+
+  // A frame the device did not give (`why`): counted for the fallback, or with fallback none
+  // dropped with an error.
+  Status fallbackFor(const std::string& why) {
+    if (!fallback) {
+      ++frames_dropped;
+      return Status::Error("fpga: " + why + "; frame dropped (fallback none)");
+    }
+    ++frames_fallback;
+    return Status::Ok();
+  }
+
+  bool runOnDevice(const cv::Mat& left, const MatcherOptions& o,
+                   const std::function<fpga::DeviceFault(std::string*)>& run,
+                   const std::function<int(std::string*)>& verify, std::string* why);
 
   // After the device failed or could not be opened: probe it again after the back-off.
   void lost(const std::string& why) {
@@ -125,6 +147,59 @@ Status FpgaBackend::onConfigure(const MatcherOptions& options, const EvidenceReq
   return Status::Ok();
 }
 
+// A frame on the device: the probe of a lost device, the run, the sample, and on a fault its
+// count, the reset (or the loss of the device) and the reason; false when the frame must come
+// from the fallback (`why` says why). Called with the mutex held.
+bool FpgaBackend::State::runOnDevice(const cv::Mat& left, const MatcherOptions& o,
+                                     const std::function<fpga::DeviceFault(std::string*)>& run,
+                                     const std::function<int(std::string*)>& verify, std::string* why) {
+  if (left.depth() != CV_8U) {
+    *why = "the device matches 8-bit images only";
+    return false;
+  }
+  if (left.cols > fpga::limits::kMaxWidth) {
+    *why = "the device's rows hold " + std::to_string(fpga::limits::kMaxWidth) + " pixels, the image " +
+           std::to_string(left.cols);
+    return false;
+  }
+  if (fpga::planBands(left.cols, left.rows, o).size() > static_cast<size_t>(fpga::kMaxBands)) {
+    *why = "the image needs more than " + std::to_string(fpga::kMaxBands) + " bands";
+    return false;
+  }
+  if (!on_device && Clock::now() >= next_probe) probe();
+  if (!on_device) {
+    *why = "device unavailable: " + last_fault;
+    return false;
+  }
+  std::string reason;
+  fpga::DeviceFault fault = run(&reason);
+  if (fault == fpga::DeviceFault::kNone && verify_pixels > 0) {
+    // The device is not trusted: a sample of its pixels recomputed here (sample_verifier.h).
+    const double started = fpga::threadCpuMs();
+    const int wrong = verify(&reason);
+    verify_cpu_ms = fpga::threadCpuMs() - started;
+    ++frames_verified;
+    if (wrong > 0) {
+      reason = std::to_string(wrong) + " of " + std::to_string(verify_pixels) +
+               " pixels recomputed on the host differ; " + reason;
+      fault = fpga::DeviceFault::kVerification;
+    }
+  }
+  if (fault == fpga::DeviceFault::kNone) {
+    ++frames_device;
+    return true;
+  }
+  ++faults[static_cast<int>(fault)];
+  *why = std::string(fpga::toString(fault)) + ": " + reason;
+  if (fault == fpga::DeviceFault::kGone || !driver.reset(device_timeout)) {
+    driver.close();
+    lost(*why);
+  } else {
+    last_fault = *why;
+  }
+  return false;
+}
+
 Status FpgaBackend::compute(const cv::Mat& left, const cv::Mat& right, MatchingEvidence* evidence) {
   State& s = *state_;
   const MatcherOptions& o = options();
@@ -132,66 +207,85 @@ Status FpgaBackend::compute(const cv::Mat& left, const cv::Mat& right, MatchingE
   if (!status.ok()) return status;
   std::unique_lock<std::mutex> lock(s.mutex);
   std::string why;
-  if (left.depth() != CV_8U) {
-    why = "the device matches 8-bit images only";
-  } else if (left.cols > fpga::limits::kMaxWidth) {
-    why = "the device's rows hold " + std::to_string(fpga::limits::kMaxWidth) + " pixels, the image " +
-          std::to_string(left.cols);
-  } else if (fpga::planBands(left.cols, left.rows, o).size() >
-             static_cast<size_t>(fpga::kMaxBands)) {
-    why = "the image needs more than " + std::to_string(fpga::kMaxBands) + " bands";
-  } else {
-    if (!s.on_device && Clock::now() >= s.next_probe) s.probe();
-    if (s.on_device) {
-      std::string reason;
-      fpga::FrameReport report;
-      fpga::DeviceFault fault = s.driver.match(left, right, o, s.device_timeout, evidence, &reason, &report);
-      if (fault == fpga::DeviceFault::kNone && s.verify_pixels > 0) {
-        // The device is not trusted: a sample of its pixels recomputed here (sample_verifier.h).
-        const double started = fpga::threadCpuMs();
-        const int wrong = s.verifier.verify(left, right, o, *evidence, static_cast<uint32_t>(s.frames_verified),
-                                            s.verify_pixels, &reason);
-        s.verify_cpu_ms = fpga::threadCpuMs() - started;
-        ++s.frames_verified;
-        if (wrong > 0) {
-          reason = std::to_string(wrong) + " of " + std::to_string(s.verify_pixels) +
-                   " pixels recomputed on the host differ; " + reason;
-          fault = fpga::DeviceFault::kVerification;
-        }
-      }
-      if (fault == fpga::DeviceFault::kNone) {
-        ++s.frames_device;
-        s.last_report = report;
-        lock.unlock();
-        evidence->setProducer(o, "fpga");
-        evidence->small_window_disparity.release();
-        if (request().texture) {
-          computeWindowVariance(left, o.window_size, &evidence->texture);
-        } else {
-          evidence->texture.release();
-        }
-        return Status::Ok();
-      }
-      ++s.faults[static_cast<int>(fault)];
-      why = std::string(fpga::toString(fault)) + ": " + reason;
-      if (fault == fpga::DeviceFault::kGone || !s.driver.reset(s.device_timeout)) {
-        s.driver.close();
-        s.lost(why);
-      } else {
-        s.last_fault = why;
-      }
+  fpga::FrameReport report;
+  const bool device = s.runOnDevice(
+      left, o, [&](std::string* reason) { return s.driver.match(left, right, o, s.device_timeout, evidence, reason, &report); },
+      [&](std::string* reason) {
+        return s.verifier.verify(left, right, o, *evidence, static_cast<uint32_t>(s.frames_verified), s.verify_pixels,
+                                 reason);
+      },
+      &why);
+  if (device) {
+    s.last_report = report;
+    lock.unlock();
+    evidence->setProducer(o, "fpga");
+    evidence->small_window_disparity.release();
+    if (request().texture) {
+      computeWindowVariance(left, o.window_size, &evidence->texture);
     } else {
-      why = "device unavailable: " + s.last_fault;
+      evidence->texture.release();
     }
+    return Status::Ok();
   }
-  if (!s.fallback) {
-    ++s.frames_dropped;
-    return Status::Error("fpga: " + why + "; frame dropped (fallback none)");
-  }
-  ++s.frames_fallback;
+  status = s.fallbackFor(why);
+  if (!status.ok()) return status;
   lock.unlock();
   status = s.fallback->compute(left, right, evidence);
   if (status.ok()) evidence->backend = "cpu (fallback: " + why + ")";
+  return status;
+}
+
+bool FpgaBackend::compactFits(const ConfidenceOptions& c) {
+  return !c.multi_window_check && !c.second_best_check && !c.texture_check && !c.speckle_check &&
+         c.min_confidence <= 0.0 && c.fill == FillStrategy::kInvalidate && fpga::compactChecksFit(fpga::compactChecksOf(c));
+}
+
+Status FpgaBackend::computeCompact(const cv::Mat& left, const cv::Mat& right, const ConfidenceOptions& c,
+                                   cv::Mat* disparity, std::string* producer) {
+  State& s = *state_;
+  const MatcherOptions& o = options();
+  if (!compactFits(c)) return Status::Error("fpga: these confidence options need the host's confidence filter");
+  Status status = checkMatchingInput(left, right, o.window_size);
+  if (!status.ok()) return status;
+  const fpga::CompactChecks checks = fpga::compactChecksOf(c);
+  std::unique_lock<std::mutex> lock(s.mutex);
+  std::string why;
+  fpga::FrameReport report;
+  const bool device =
+      s.driver.hasCompactMode() || !s.on_device
+          ? s.runOnDevice(
+                left, o,
+                [&](std::string* reason) {
+                  if (!s.driver.hasCompactMode()) {
+                    *reason = "the device has no compact mode";
+                    return fpga::DeviceFault::kDeviceError;
+                  }
+                  return s.driver.matchCompact(left, right, o, checks, s.device_timeout, &s.compact_words, reason,
+                                               &report);
+                },
+                [&](std::string* reason) {
+                  return s.verifier.verifyCompact(left, right, o, checks, s.compact_words,
+                                                  static_cast<uint32_t>(s.frames_verified), s.verify_pixels, reason);
+                },
+                &why)
+          : (why = "the device has no compact mode", false);
+  if (device) {
+    s.last_report = report;
+    toFloatDisparity(s.compact_words, disparity);
+    lock.unlock();
+    *producer = "fpga (compact)";
+    return Status::Ok();
+  }
+  status = s.fallbackFor(why);
+  if (!status.ok()) return status;
+  lock.unlock();
+  // The same checks on the CPU: its evidence through the confidence filter with them alone.
+  status = s.fallback->compute(left, right, &s.fallback_evidence);
+  if (status.ok()) status = s.fallback_filter.setOptions(c);
+  cv::Mat confidence;
+  ConfidenceStatistics statistics;
+  if (status.ok()) status = s.fallback_filter.apply(s.fallback_evidence, disparity, &confidence, &statistics);
+  if (status.ok()) *producer = "cpu (fallback: " + why + ")";
   return status;
 }
 

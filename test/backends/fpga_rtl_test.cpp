@@ -98,7 +98,12 @@ class RtlCore : public ::testing::Test {
     const int r = b.window / 2;
     b.output_first_row = r + (*rng)() % (b.height - 2 * r);
     b.output_rows = 1 + (*rng)() % (b.height - r - b.output_first_row);
-    b.result_words = (*rng)() % 2 ? result::kWordsPerPixel : result::kWordsWithoutNeighbourCosts;
+    const int words[] = {result::kWordsPerPixel, result::kWordsWithoutNeighbourCosts, result::kCompactWords};
+    b.result_words = words[(*rng)() % 3];
+    // the compact mode's checks, any combination (ignored by the other modes)
+    b.checks = static_cast<int>((*rng)() % 8) | static_cast<int>((*rng)() % 3) << bits::CHECKS_SUBPIXEL_SHIFT;
+    b.lr_max_diff = static_cast<int>((*rng)() % 4);
+    b.uniqueness_ratio = static_cast<int>((*rng)() % 3 ? (*rng)() % 2000 : (*rng)() % 40961);
     // thresholds around the costs of these bands (about 32 a window pixel), or none
     b.cost_low = (*rng)() % 3 ? static_cast<int>((*rng)() % (16 * b.window * b.window)) : 0;
     b.cost_high = (*rng)() % 3 ? b.cost_low + static_cast<int>((*rng)() % (40 * b.window * b.window)) : 0xFFFF;
@@ -113,7 +118,8 @@ class RtlCore : public ::testing::Test {
            std::to_string(b.range) + " prefilter " + std::to_string(b.prefilter) + " cap " +
            std::to_string(b.prefilter_cap) + " rows " + std::to_string(b.output_first_row) + "+" +
            std::to_string(b.output_rows) + " words " + std::to_string(b.result_words) + " thresholds " +
-           std::to_string(b.cost_low) + ".." + std::to_string(b.cost_high);
+           std::to_string(b.cost_low) + ".." + std::to_string(b.cost_high) + " checks " + std::to_string(b.checks) +
+           " lr " + std::to_string(b.lr_max_diff) + " ratio " + std::to_string(b.uniqueness_ratio);
   }
 
   std::vector<uint16_t> rtl_sram_, model_sram_;

@@ -295,13 +295,33 @@ TEST_F(StereoMatchTest, TheFpgaBackendOnTheDeviceModelWritesTheCpusOutput) {
   run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--backend",
                      "embedded_stereo/fpga", "--device", "model", "--output", fpga_out});
   ASSERT_EQ(run.exit_code, kExitOk) << run.err;
-  EXPECT_NE(run.out.find("backend: fpga\n"), std::string::npos) << run.out;
+  // The defaults' checks are what the device runs: the compact mode, one word a pixel.
+  EXPECT_NE(run.out.find("backend: fpga (compact)\n"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("checks: on the device (compact mode"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("modelled hardware frame rate (Hz): "), std::string::npos) << run.out;
-  std::ifstream a(cpu_out, std::ios::binary), b(fpga_out, std::ios::binary);
-  const std::string cpu_bytes((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
-  const std::string fpga_bytes((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string cpu_bytes = bytes(cpu_out);
   EXPECT_FALSE(cpu_bytes.empty());
-  EXPECT_TRUE(cpu_bytes == fpga_bytes) << "the FPGA backend's disparity differs from the CPU's";
+  EXPECT_TRUE(cpu_bytes == bytes(fpga_out)) << "the FPGA backend's disparity differs from the CPU's";
+  // The RTL core under Verilator, the same.
+  run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--backend",
+                     "embedded_stereo/fpga", "--device", "verilator", "--device-timeout", "30", "--output", fpga_out});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("backend: fpga (compact)\n"), std::string::npos) << run.out;
+  EXPECT_TRUE(cpu_bytes == bytes(fpga_out)) << "the RTL core's disparity differs from the CPU's";
+  // A check the device does not run: the evidence mode and the host's filter, the same output.
+  const std::string cpu_textured = folder_.file("cpu_textured.pfm");
+  run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--texture-check", "true",
+                     "--output", cpu_textured});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--texture-check", "true",
+                     "--backend", "embedded_stereo/fpga", "--device", "model", "--output", fpga_out});
+  ASSERT_EQ(run.exit_code, kExitOk) << run.err;
+  EXPECT_NE(run.out.find("backend: fpga\n"), std::string::npos) << run.out;
+  EXPECT_TRUE(bytes(cpu_textured) == bytes(fpga_out)) << "the evidence mode's disparity differs from the CPU's";
   // A device that fails every frame: the fallback answers, the output is the same.
   run = stereoMatch({"--left", left_, "--right", right_, "--disparity-range", "32", "--backend",
                      "embedded_stereo/fpga", "--device", "model:checksum:1", "--output", fpga_out});

@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "embedded_stereo/backends/stereo_backend.h"
+#include "embedded_stereo/core/confidence_options.h"
 
 namespace embedded_stereo {
 
@@ -34,6 +35,17 @@ class FpgaBackend : public StereoBackend {
   std::vector<std::string> settingNames() const override;
   Status compute(const cv::Mat& left_grey, const cv::Mat& right_grey,
                  MatchingEvidence* evidence) override;
+  // The compact mode (CAPABILITIES.COMPACT): one result word a pixel, the checks done on the
+  // device. compactFits(): the confidence options need nothing more than the device runs (the
+  // left-right check, the uniqueness check and the cost thresholds; no other check, no
+  // minimum confidence, no speckle filter, fill invalidate) and their parameters fit its
+  // registers. computeCompact(): the disparity after those checks, CV_32FC1 pixels (NaN
+  // invalid), bit for bit compute() + ConfidenceFilter with `checks`; from the device, or on
+  // a fault (or a device without the compact mode) from the fallback and the filter.
+  // `producer`: "fpga (compact)" or "cpu (fallback: why)". No per-check counts.
+  static bool compactFits(const ConfidenceOptions& checks);
+  Status computeCompact(const cv::Mat& left_grey, const cv::Mat& right_grey, const ConfidenceOptions& checks,
+                        cv::Mat* disparity, std::string* producer);
   // OK on the device, WARN on the fallback, ERROR with neither; fault counts, frames on
   // each, the frame rate the hardware would reach (timing model).
   BackendStatus status() const override;

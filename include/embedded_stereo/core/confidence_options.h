@@ -37,7 +37,8 @@ struct ConfidenceOptions {
   int left_right_max_diff = 1;
 
   // Uniqueness: keep a pixel only if second_cost >= best_cost * (1 + uniqueness_ratio),
-  // the second best taken outside best +-1. Ratio 0..10 (0.15 = StereoBM's 15 %). As in
+  // the second best taken outside best +-1. Ratio 0..10 (0.15 = StereoBM's 15 %), to the
+  // nearest step of 1/4096 (UniquenessCheck: exact integer comparison, as the FPGA core has it). As in
   // StereoBM, a tie at cost 0 passes (its confidence score is 0; texture_check rejects it).
   // Default 0.2, not StereoBM's 0.15: with 0.15 the defaults beat StereoBM (stereo_image_proc's
   // defaults) on bad pixels on the four Middlebury scenes but not on Aloe (6.21 % against

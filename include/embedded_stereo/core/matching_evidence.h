@@ -63,4 +63,8 @@ struct MatchingEvidence {
   void toFloatDisparity(cv::Mat* out) const;
 };
 
+// A fixed-point disparity (CV_16SC1, 1/kSubpixelScale pixel, kInvalidDisparity16 invalid) as
+// CV_32FC1 pixels, NaN invalid.
+void toFloatDisparity(const cv::Mat& disparity, cv::Mat* out);
+
 }  // namespace embedded_stereo

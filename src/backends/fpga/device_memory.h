@@ -54,6 +54,9 @@ struct BandRegisters {
   int output_rows = 0;       // result rows
   int result_words = result::kWordsPerPixel;  // per pixel: 6, or 4 without the neighbour costs
   int cost_low = 0, cost_high = 0xFFFF;       // minimum-SAD thresholds (flags in result word 1)
+  int checks = 0;            // CHECKS: what the compact mode (result_words 1) does on the device
+  int lr_max_diff = 0;       // pixels
+  int uniqueness_ratio = 0;  // steps of 1/4096
   uint32_t left_base = 0, right_base = 0, result_base = 0;  // SRAM word addresses
 
   static BandRegisters read(const DeviceMemory& m) {
@@ -71,6 +74,9 @@ struct BandRegisters {
     b.result_words = m.read(reg::RESULT_WORDS);
     b.cost_low = m.read(reg::COST_LOW);
     b.cost_high = m.read(reg::COST_HIGH);
+    b.checks = m.read(reg::CHECKS);
+    b.lr_max_diff = m.read(reg::LR_MAX_DIFF);
+    b.uniqueness_ratio = m.read(reg::UNIQUENESS_RATIO);
     b.left_base = m.read32(reg::LEFT_BASE_LO);
     b.right_base = m.read32(reg::RIGHT_BASE_LO);
     b.result_base = m.read32(reg::RESULT_BASE_LO);
@@ -79,7 +85,7 @@ struct BandRegisters {
   // The registers of the band as (offset, value), in the order a host writes them: write()
   // stores them in the register region, the RTL core's bus (sad_core.cpp) replays them.
   using RegisterValue = std::pair<uint32_t, uint16_t>;
-  std::array<RegisterValue, 19> registerValues() const {
+  std::array<RegisterValue, 22> registerValues() const {
     auto u16 = [](int v) { return static_cast<uint16_t>(v); };
     auto lo = [](uint32_t v) { return static_cast<uint16_t>(v & 0xFFFF); };
     auto hi = [](uint32_t v) { return static_cast<uint16_t>(v >> 16); };
@@ -88,6 +94,8 @@ struct BandRegisters {
              {reg::RANGE, u16(range)}, {reg::PREFILTER, u16(prefilter)}, {reg::PREFILTER_CAP, u16(prefilter_cap)},
              {reg::OUTPUT_FIRST_ROW, u16(output_first_row)}, {reg::OUTPUT_ROWS, u16(output_rows)},
              {reg::RESULT_WORDS, u16(result_words)}, {reg::COST_LOW, u16(cost_low)}, {reg::COST_HIGH, u16(cost_high)},
+             {reg::CHECKS, u16(checks)}, {reg::LR_MAX_DIFF, u16(lr_max_diff)},
+             {reg::UNIQUENESS_RATIO, u16(uniqueness_ratio)},
              {reg::LEFT_BASE_LO, lo(left_base)}, {reg::LEFT_BASE_HI, hi(left_base)},
              {reg::RIGHT_BASE_LO, lo(right_base)}, {reg::RIGHT_BASE_HI, hi(right_base)},
              {reg::RESULT_BASE_LO, lo(result_base)}, {reg::RESULT_BASE_HI, hi(result_base)}}};

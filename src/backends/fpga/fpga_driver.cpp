@@ -7,6 +7,7 @@
 #include <ctime>
 #include <thread>
 
+#include "embedded_stereo/core/confidence/confidence_checks.h"
 #include "embedded_stereo/core/disparity.h"
 #include "embedded_stereo/core/row_dispatch.h"
 #include "embedded_stereo/core/subpixel.h"
@@ -174,6 +175,53 @@ double FrameReport::modelledSeconds() const {
   return cycles / timing::kLogicClockHz + bus_words * timing::kCpuBusWordSeconds;
 }
 
+CompactChecks compactChecksOf(const ConfidenceOptions& o) {
+  CompactChecks c;
+  c.left_right = o.left_right_check;
+  c.left_right_max_diff = o.left_right_max_diff;
+  c.uniqueness = o.uniqueness_check;
+  c.uniqueness_ratio = o.uniqueness_ratio;
+  c.cost_thresholds = o.cost_threshold_check;
+  c.cost_low = o.cost_low;
+  c.cost_high = o.cost_high;
+  return c;
+}
+
+bool compactChecksFit(const CompactChecks& c) {
+  return c.left_right_max_diff >= 0 && c.left_right_max_diff <= 255 && c.uniqueness_ratio >= 0 &&
+         uniquenessRatioSteps(c.uniqueness_ratio) <= 10 * result::kUniquenessOne;
+}
+
+void setCompactRegisters(const CompactChecks& c, Subpixel subpixel, int window_size, BandRegisters* b) {
+  b->checks = (c.left_right ? bits::CHECKS_LEFT_RIGHT : 0) | (c.uniqueness ? bits::CHECKS_UNIQUENESS : 0) |
+              (c.cost_thresholds ? bits::CHECKS_COST_THRESHOLDS : 0) |
+              ((subpixel == Subpixel::kEquiangular ? 1 : subpixel == Subpixel::kParabola ? 2 : 0)
+               << bits::CHECKS_SUBPIXEL_SHIFT);
+  b->lr_max_diff = c.left_right_max_diff;
+  b->uniqueness_ratio = uniquenessRatioSteps(c.uniqueness_ratio);
+  if (c.cost_thresholds) {
+    // CostThresholdCheck's window costs, within what a 16-bit register compares: device costs
+    // are below 2^15, so a threshold beyond either end acts as the end.
+    const CostThresholds t = costThresholds(c.cost_low, c.cost_high, window_size);
+    b->cost_low = static_cast<int>(std::min<Cost>(std::max<Cost>(t.low, 0), 0xFFFF));
+    b->cost_high = static_cast<int>(std::min<Cost>(t.high, 0xFFFF));
+    if (t.high < 0) b->cost_low = 1, b->cost_high = 0;  // no cost passes
+  }
+}
+
+bool checkCompactRow(const uint16_t* words, int W, int window, int dmin, int range) {
+  const int r = window / 2, lowest = dmin * kSubpixelScale - kSubpixelScale / 2,
+            highest = (dmin + range - 1) * kSubpixelScale + kSubpixelScale / 2;
+  int bad = 0;
+  for (int x = 0; x < W; ++x) {
+    const int v = static_cast<int16_t>(words[x]);
+    const int valid = v != kInvalidDisparity16;
+    const int pixel = (x >= r) & (x <= W - 1 - r);
+    bad |= valid & ((pixel == 0) | (v < lowest) | (v > highest));
+  }
+  return bad == 0;
+}
+
 int resultWordsFor(const MatcherOptions& options) {
   return options.subpixel == Subpixel::kOff ? result::kWordsWithoutNeighbourCosts : result::kWordsPerPixel;
 }
@@ -232,6 +280,7 @@ Status FpgaDriver::open(const std::string& device, double timeout_s) {
       m.read(reg::LIMIT_PARALLEL) != limits::kParallelDisparities) {
     return Status::Error(device + " reports limits other than hw/registers.yaml's");
   }
+  compact_ = (m.read(reg::CAPABILITIES) & bits::CAPABILITIES_COMPACT) != 0;
   link_ = std::move(link);
   if (!reset(timeout_s)) {
     link_.reset();
@@ -256,13 +305,32 @@ bool FpgaDriver::reset(double timeout_s) {
 DeviceFault FpgaDriver::match(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
                               double timeout_s, MatchingEvidence* evidence, std::string* reason,
                               FrameReport* report) {
+  return runFrame(left, right, options, nullptr, timeout_s, evidence, nullptr, reason, report);
+}
+
+DeviceFault FpgaDriver::matchCompact(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
+                                     const CompactChecks& checks, double timeout_s, cv::Mat* disparity,
+                                     std::string* reason, FrameReport* report) {
+  return runFrame(left, right, options, &checks, timeout_s, nullptr, disparity, reason, report);
+}
+
+DeviceFault FpgaDriver::runFrame(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
+                                 const CompactChecks* compact, double timeout_s, MatchingEvidence* evidence,
+                                 cv::Mat* disparity, std::string* reason, FrameReport* report) {
   *report = FrameReport();
   if (!link_) {
     *reason = "no device open";
     return DeviceFault::kGone;
   }
+  if (compact && (!compact_ || !compactChecksFit(*compact))) {
+    *reason = compact_ ? "the checks do not fit the device's registers" : "the device has no compact mode";
+    return DeviceFault::kDeviceError;
+  }
   const uint32_t sram_words = coreSramWords(link_->memory());
-  const std::vector<Band> bands = planBands(left.cols, left.rows, options, sram_words);
+  const std::vector<Band> bands =
+      compact ? planBands(left.cols, left.rows, options.window_size, options.prefilter == Prefilter::kSobelX,
+                          result::kCompactWords, sram_words)
+              : planBands(left.cols, left.rows, options, sram_words);
   if (bands.empty() || bands.size() > static_cast<size_t>(kMaxBands)) {
     *reason = "the " + std::to_string(sram_words) + " SRAM words below the camera frame buffers hold " +
               (bands.empty() ? std::string("no band") : "more than " + std::to_string(kMaxBands) + " bands") +
@@ -270,20 +338,26 @@ DeviceFault FpgaDriver::match(const cv::Mat& left, const cv::Mat& right, const M
     return DeviceFault::kDeviceError;
   }
   const int H = left.rows, r = options.window_size / 2;
-  evidence->create(H, left.cols);
   // Rows no window fits: invalid, as the CPU leaves them.
-  for (const cv::Rect rows : {cv::Rect(0, 0, left.cols, r), cv::Rect(0, H - r, left.cols, r)}) {
-    evidence->disparity(rows).setTo(kInvalidDisparity16);
-    evidence->best_disparity(rows).setTo(kInvalidDisparity16);
-    evidence->best_cost(rows).setTo(kMaxCost);
-    evidence->second_disparity(rows).setTo(kInvalidDisparity16);
-    evidence->second_cost(rows).setTo(kMaxCost);
-    evidence->right_disparity(rows).setTo(kInvalidDisparity16);
+  const cv::Rect edges[2] = {cv::Rect(0, 0, left.cols, r), cv::Rect(0, H - r, left.cols, r)};
+  if (compact) {
+    disparity->create(H, left.cols, CV_16SC1);
+    for (const cv::Rect rows : edges) (*disparity)(rows).setTo(kInvalidDisparity16);
+  } else {
+    evidence->create(H, left.cols);
+    for (const cv::Rect rows : edges) {
+      evidence->disparity(rows).setTo(kInvalidDisparity16);
+      evidence->best_disparity(rows).setTo(kInvalidDisparity16);
+      evidence->best_cost(rows).setTo(kMaxCost);
+      evidence->second_disparity(rows).setTo(kInvalidDisparity16);
+      evidence->second_cost(rows).setTo(kMaxCost);
+      evidence->right_disparity(rows).setTo(kInvalidDisparity16);
+    }
   }
   frame_number_ = static_cast<uint16_t>((frame_number_ + 1) & ((1 << (16 - 6)) - 1));
   for (size_t i = 0; i < bands.size(); ++i) {
-    const DeviceFault fault = runBand(bands[i], static_cast<int>(i), left, right, options, timeout_s,
-                                      evidence, reason, report);
+    const DeviceFault fault = runBand(bands[i], static_cast<int>(i), left, right, options, compact, timeout_s,
+                                      evidence, disparity, reason, report);
     if (fault != DeviceFault::kNone) return fault;
   }
   report->bands = static_cast<int>(bands.size());
@@ -291,8 +365,8 @@ DeviceFault FpgaDriver::match(const cv::Mat& left, const cv::Mat& right, const M
 }
 
 DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left, const cv::Mat& right,
-                                const MatcherOptions& o, double timeout_s, MatchingEvidence* e,
-                                std::string* reason, FrameReport* report) {
+                                const MatcherOptions& o, const CompactChecks* compact, double timeout_s,
+                                MatchingEvidence* e, cv::Mat* disparity, std::string* reason, FrameReport* report) {
   const double started = threadCpuMs();
   DeviceMemory m = link_->memory();
   const int W = left.cols;
@@ -307,7 +381,8 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
   b.prefilter_cap = o.prefilter_cap;
   b.output_first_row = band.output_first - band.input_first;
   b.output_rows = band.output_rows;
-  b.result_words = resultWordsFor(o);
+  b.result_words = compact ? result::kCompactWords : resultWordsFor(o);
+  if (compact) setCompactRegisters(*compact, o.subpixel, o.window_size, &b);
   b.left_base = 0;
   b.right_base = b.inputWords();
   b.result_base = 2 * b.inputWords();
@@ -400,9 +475,14 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
     sum.addCopying(m.sram + b.result_base + result::wordOffset(j, 0, b.result_words, W, 0), row_words,
                    row_.data());
     const auto converted = std::chrono::steady_clock::now();
-    plausible = plausible && checkResultRow(row_.data(), W, b.window, b.min_disparity, b.range, b.prefilter,
-                                            b.prefilter_cap, b.result_words);
-    convertRow(row_.data(), band.output_first + j, W, o, e);
+    if (compact) {
+      plausible = plausible && checkCompactRow(row_.data(), W, b.window, b.min_disparity, b.range);
+      std::memcpy(disparity->ptr<int16_t>(band.output_first + j), row_.data(), W * sizeof(int16_t));
+    } else {
+      plausible = plausible && checkResultRow(row_.data(), W, b.window, b.min_disparity, b.range, b.prefilter,
+                                              b.prefilter_cap, b.result_words);
+      convertRow(row_.data(), band.output_first + j, W, o, e);
+    }
     converting += std::chrono::steady_clock::now() - converted;
   }
   report->convert_ms += std::chrono::duration<double, std::milli>(converting).count();

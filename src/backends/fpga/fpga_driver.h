@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "device_link.h"
+#include "embedded_stereo/core/confidence_options.h"
 #include "embedded_stereo/core/matcher_options.h"
 #include "embedded_stereo/core/matching_evidence.h"
 
@@ -34,6 +35,10 @@ std::vector<Band> planBands(int width, int height, int window, bool prefilter, i
                             uint32_t sram_words = kSramWords);
 // RESULT_WORDS for `options`: the neighbour costs only for subpixel refinement.
 int resultWordsFor(const MatcherOptions& options);
+// A compact word row (one plane) plausible: every word the invalid code or a disparity in
+// 1/16 pixel within half a pixel of [min_disparity, min_disparity + range - 1], none at a
+// pixel whose window leaves the row.
+bool checkCompactRow(const uint16_t* words, int width, int window, int min_disparity, int range);
 // The bands of a frame matched with `options`.
 std::vector<Band> planBands(int width, int height, const MatcherOptions& options, uint32_t sram_words = kSramWords);
 // The SRAM words [0, n) the core may use now: below the camera interfaces' frame buffers
@@ -56,6 +61,25 @@ void refineSubpixelRow(const int16_t* best, const Cost* best_cost, const uint16_
 // Anything else (a lying device) would send the evidence's disparities outside the image.
 bool checkResultRow(const uint16_t* words, int width, int window, int min_disparity, int range, int prefilter,
                     int prefilter_cap, int result_words);
+
+// The checks of the compact mode (RESULT_WORDS 1) with the host's parameters: the confidence
+// filter's left-right check, uniqueness check and cost thresholds (per window pixel, as
+// ConfidenceOptions has them), and the subpixel method of the matcher options.
+struct CompactChecks {
+  bool left_right = false;
+  int left_right_max_diff = 1;
+  bool uniqueness = false;
+  double uniqueness_ratio = 0.2;
+  bool cost_thresholds = false;
+  double cost_low = 0.0, cost_high = 255.0;
+};
+// The compact mode's part of the confidence filter's options.
+CompactChecks compactChecksOf(const ConfidenceOptions& options);
+// Whether the device can run `checks` (the parameters within its registers' ranges).
+bool compactChecksFit(const CompactChecks& checks);
+// The band registers CHECKS, LR_MAX_DIFF, UNIQUENESS_RATIO, COST_LOW and COST_HIGH for
+// `checks` (the cost thresholds as CostThresholdCheck turns them into window costs).
+void setCompactRegisters(const CompactChecks& checks, Subpixel subpixel, int window_size, BandRegisters* band);
 
 // What went wrong with the device during a frame.
 enum class DeviceFault {
@@ -108,15 +132,28 @@ class FpgaDriver {
   // correct core can give (checkResultRow()), whatever it wrote.
   DeviceFault match(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
                     double timeout_s, MatchingEvidence* evidence, std::string* reason, FrameReport* report);
+  // The compact mode (the device must have CAPABILITIES.COMPACT, compactChecks() true): the
+  // disparity after `checks`, CV_16SC1 in 1/kSubpixelScale pixel (kInvalidDisparity16 where
+  // invalid), one word a pixel read back. The same faults as match().
+  DeviceFault matchCompact(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
+                           const CompactChecks& checks, double timeout_s, cv::Mat* disparity, std::string* reason,
+                           FrameReport* report);
+  // Whether the open device has the compact mode.
+  bool hasCompactMode() const { return compact_; }
 
  private:
+  // The frame's bands, each through runBand(); `compact` null: the evidence mode.
+  DeviceFault runFrame(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
+                       const CompactChecks* compact, double timeout_s, MatchingEvidence* evidence,
+                       cv::Mat* disparity, std::string* reason, FrameReport* report);
   DeviceFault runBand(const Band& band, int index, const cv::Mat& left, const cv::Mat& right,
-                      const MatcherOptions& options, double timeout_s, MatchingEvidence* evidence,
-                      std::string* reason, FrameReport* report);
+                      const MatcherOptions& options, const CompactChecks* compact, double timeout_s,
+                      MatchingEvidence* evidence, cv::Mat* disparity, std::string* reason, FrameReport* report);
 
   std::unique_ptr<DeviceLink> link_;
   uint16_t frame_number_ = 0;
   bool stale_interrupts_ = true;  // an interrupt may be pending from an earlier run
+  bool compact_ = false;          // CAPABILITIES.COMPACT of the open device
   std::vector<uint16_t> row_;  // a result row's words, read back
   std::vector<uint16_t> packed_[2];  // an input row of each image, packed for the upload
 };

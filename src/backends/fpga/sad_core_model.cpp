@@ -18,45 +18,6 @@ struct RowRing {
   int* row(int i) const { return base + static_cast<size_t>(i % rows) * width; }
 };
 
-// The selector: the costs of one pixel arrive in order of disparity index k; it keeps the
-// best (ties: smallest k), the costs at best-1 and best+1, and the second best outside
-// best +-1 (ties: smallest k). Why this state is enough: when a new best arrives at k >= b+2,
-// the old best b is the smallest cost seen so far (and the first index with it), so it is
-// the new second best; when it arrives at k = b+1, the old best is excluded and b-1, no
-// longer next to the best, competes with the old second best.
-struct Selector {
-  int best = -1, best_cost = kNone, cost_minus = kNone, cost_plus = kNone;
-  int second = -1, second_cost = kNone;
-  int last = kNone;  // cost at k-1
-
-  void feed(int k, int cost) {
-    if (cost != kNone && (best < 0 || cost < best_cost)) {
-      if (best >= 0) {
-        if (best == k - 1) {
-          if (cost_minus != kNone && (second < 0 || cost_minus < second_cost ||
-                                      (cost_minus == second_cost && best - 1 < second))) {
-            second = best - 1;
-            second_cost = cost_minus;
-          }
-        } else {
-          second = best;
-          second_cost = best_cost;
-        }
-      }
-      cost_minus = last;
-      best = k;
-      best_cost = cost;
-      cost_plus = kNone;
-    } else if (best >= 0 && k == best + 1) {
-      cost_plus = cost;
-    } else if (best >= 0 && cost != kNone && (second < 0 || cost < second_cost)) {
-      second = k;
-      second_cost = cost;
-    }
-    last = cost;
-  }
-};
-
 // Unpacks band row `i` of the image at `base` (two pixels a word, even column low byte),
 // each word through `sum` as it is read.
 void readRow(const uint16_t* sram, uint32_t base, int stride, int i, int width, int* out, Fletcher32* sum) {
@@ -69,8 +30,41 @@ void readRow(const uint16_t* sram, uint32_t base, int stride, int i, int width, 
   }
 }
 
-}  // namespace
+// The compact mode's subpixel offset in 1/16 pixel: refineSubpixel() (core/subpixel.h) in
+// integers. Rounding half away from zero of |num| / den is floor((2 |num| + den) / (2 den)),
+// clamped to half a pixel (the quotient's own clamp to a pixel never binds after it).
+int subpixelOffset(int method, int cost_minus, int cost, int cost_plus) {
+  if (method == 0 || cost_minus == kNone || cost_plus == kNone) return 0;
+  const int den = method == 1 ? 2 * std::max(cost_minus - cost, cost_plus - cost) : 2 * (cost_minus - 2 * cost + cost_plus);
+  if (den <= 0) return 0;
+  const int num = (cost_minus - cost_plus) * result::kCompactSubpixelScale;
+  const int magnitude = std::min((2 * std::abs(num) + den) / (2 * den), result::kCompactSubpixelScale / 2);
+  return num < 0 ? -magnitude : magnitude;
+}
 
+// The compact word of pixel x from its selector state and the row's right view: the checks of
+// CHECKS, then the disparity in 1/16 pixel.
+uint16_t compactWord(const BandRegisters& b, const Selector& s, const std::vector<int>& right_index, int x) {
+  if (s.best < 0) return result::kCompactInvalid;
+  const int d = b.min_disparity + s.best;
+  if (b.checks & bits::CHECKS_LEFT_RIGHT) {
+    const int view = right_index[x - d];  // x - d is a candidate column: inside the row
+    if (view < 0 || std::abs(b.min_disparity + view - d) > b.lr_max_diff) return result::kCompactInvalid;
+  }
+  if ((b.checks & bits::CHECKS_UNIQUENESS) && s.second >= 0 &&
+      static_cast<int64_t>(s.second_cost) * result::kUniquenessOne <
+          static_cast<int64_t>(s.best_cost) * (result::kUniquenessOne + b.uniqueness_ratio)) {
+    return result::kCompactInvalid;
+  }
+  if ((b.checks & bits::CHECKS_COST_THRESHOLDS) && (s.best_cost < b.cost_low || s.best_cost > b.cost_high)) {
+    return result::kCompactInvalid;
+  }
+  const int method = (b.checks & bits::CHECKS_SUBPIXEL) >> bits::CHECKS_SUBPIXEL_SHIFT;
+  const int value = d * result::kCompactSubpixelScale + subpixelOffset(method, s.cost_minus, s.best_cost, s.cost_plus);
+  return static_cast<uint16_t>(static_cast<int16_t>(value));
+}
+
+}  // namespace
 
 uint16_t checkBand(const BandRegisters& b) {
   if (b.window < limits::kMinWindow || b.window > limits::kMaxWindow || b.window % 2 == 0) {
@@ -89,8 +83,16 @@ uint16_t checkBand(const BandRegisters& b) {
   if (b.prefilter > 1 || (b.prefilter == 1 && (b.prefilter_cap < 1 || b.prefilter_cap > 63))) {
     return error::BAD_PREFILTER;
   }
-  if (b.result_words != result::kWordsPerPixel && b.result_words != result::kWordsWithoutNeighbourCosts) {
+  if (b.result_words != result::kWordsPerPixel && b.result_words != result::kWordsWithoutNeighbourCosts &&
+      b.result_words != result::kCompactWords) {
     return error::BAD_RESULT_WORDS;
+  }
+  if (b.result_words == result::kCompactWords &&
+      ((b.checks & ~(bits::CHECKS_LEFT_RIGHT | bits::CHECKS_UNIQUENESS | bits::CHECKS_COST_THRESHOLDS |
+                     bits::CHECKS_SUBPIXEL)) != 0 ||
+       ((b.checks & bits::CHECKS_SUBPIXEL) >> bits::CHECKS_SUBPIXEL_SHIFT) > 2 || b.lr_max_diff > 255 ||
+       b.uniqueness_ratio > 10 * result::kUniquenessOne)) {
+    return error::BAD_CHECKS;
   }
   // Inside the SRAM, and the results overlapping neither input band.
   const uint64_t in = b.inputWords(), out = b.resultWords();
@@ -113,6 +115,7 @@ CoreChecksums runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch*
   s->row_words.assign(static_cast<size_t>(W) * result::kWordsPerPixel, 0);
   s->right_cost.assign(W, kNone);
   s->right_index.assign(W, -1);
+  s->selectors.resize(W);
   const RowRing raw[2] = {{s->raw_rows.data(), 3, W}, {s->raw_rows.data() + 3 * W, 3, W}};
   const RowRing line[2] = {{s->filtered_rows.data(), window, W},
                            {s->filtered_rows.data() + static_cast<size_t>(window) * W, window, W}};
@@ -188,7 +191,8 @@ CoreChecksums runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch*
       if (c < 2 * r) continue;
       const int x = c - r;
       if (x > W - 1 - r) continue;
-      Selector selector;
+      Selector& selector = s->selectors[x];
+      selector = Selector();
       for (int k = 0; k < D; ++k) {
         const int xr = x - (dmin + k);
         const bool candidate = xr >= r && xr <= W - 1 - r;
@@ -218,6 +222,18 @@ CoreChecksums runSadCore(const BandRegisters& b, uint16_t* sram, SadCoreScratch*
         s->row_words[static_cast<size_t>(x) * result::kWordsPerPixel + result::RIGHT] |=
             static_cast<uint16_t>((s->right_index[x] + 1) << result::RIGHT_RIGHT_INDEX_SHIFT);
       }
+    }
+    // The compact mode: each pixel's checks against the complete right view of the row, one
+    // plane of words.
+    if (b.result_words == result::kCompactWords) {
+      uint16_t* out = sram + b.result_base + result::wordOffset(j, 0, 1, W, 0);
+      for (int x = 0; x < W; ++x) {
+        const bool pixel = x >= r && x <= W - 1 - r;
+        const uint16_t word = pixel ? compactWord(b, s->selectors[x], s->right_index, x) : result::kCompactInvalid;
+        checksum.add(word);
+        out[x] = word;
+      }
+      continue;
     }
     // The writer: the row's words to the row's planes in SRAM, in address order, each through
     // the checksum unit on the writer's port as it goes out (what the SRAM holds afterwards is

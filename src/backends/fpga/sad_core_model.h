@@ -18,6 +18,9 @@
 //                   +-1): ties go to the smallest d;
 //   right view   -> comparators per right column x_r over cost(x_r + d, d), d in order;
 //   thresholds   -> the best cost against COST_LOW and COST_HIGH (flags in result word 1);
+//   compact      -> RESULT_WORDS 1: per pixel the checks of CHECKS (left-right against the
+//                   row's right view, uniqueness, the thresholds) and the subpixel disparity
+//                   in integers, one word;
 //   writer       -> six result words a pixel (embedded_stereo/hw/fpga_interface.h), a row
 //                   at a time, and their Fletcher-32 as they go out (the RTL's unit on the writer's port).
 #pragma once
@@ -29,6 +32,45 @@
 
 namespace embedded_stereo {
 namespace fpga {
+
+// The selector: the costs of one pixel arrive in order of disparity index k; it keeps the
+// best (ties: smallest k), the costs at best-1 and best+1, and the second best outside
+// best +-1 (ties: smallest k). Why this state is enough: when a new best arrives at k >= b+2,
+// the old best b is the smallest cost seen so far (and the first index with it), so it is
+// the new second best; when it arrives at k = b+1, the old best is excluded and b-1, no
+// longer next to the best, competes with the old second best.
+struct Selector {
+  int best = -1, best_cost = result::kNoCost, cost_minus = result::kNoCost, cost_plus = result::kNoCost;
+  int second = -1, second_cost = result::kNoCost;
+  int last = result::kNoCost;  // cost at k-1
+
+  void feed(int k, int cost) {
+    if (cost != result::kNoCost && (best < 0 || cost < best_cost)) {
+      if (best >= 0) {
+        if (best == k - 1) {
+          if (cost_minus != result::kNoCost && (second < 0 || cost_minus < second_cost ||
+                                      (cost_minus == second_cost && best - 1 < second))) {
+            second = best - 1;
+            second_cost = cost_minus;
+          }
+        } else {
+          second = best;
+          second_cost = best_cost;
+        }
+      }
+      cost_minus = last;
+      best = k;
+      best_cost = cost;
+      cost_plus = result::kNoCost;
+    } else if (best >= 0 && k == best + 1) {
+      cost_plus = cost;
+    } else if (best >= 0 && cost != result::kNoCost && (second < 0 || cost < second_cost)) {
+      second = k;
+      second_cost = cost;
+    }
+    last = cost;
+  }
+};
 
 // Why the core refuses a run (error::NONE if it can run): the device's own limits.
 uint16_t checkBand(const BandRegisters& band);
@@ -48,6 +90,7 @@ struct SadCoreScratch {
   std::vector<int> window_sums;             // running window sum per disparity
   std::vector<uint16_t> row_words;          // the result words of one row
   std::vector<int> right_cost, right_index; // right-view comparators per right column
+  std::vector<Selector> selectors;           // each pixel's selector state of the row (compact mode)
 };
 CoreChecksums runSadCore(const BandRegisters& band, uint16_t* sram, SadCoreScratch* scratch);
 

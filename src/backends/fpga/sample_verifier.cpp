@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "embedded_stereo/core/confidence/confidence_checks.h"
 #include "embedded_stereo/core/disparity.h"
 #include "embedded_stereo/core/row_dispatch.h"
 #include "embedded_stereo/core/subpixel.h"
@@ -64,14 +65,29 @@ int filteredAt(const cv::Mat& grey, const MatcherOptions& o, int x, int y) {
   return std::min(std::max(g, -o.prefilter_cap), o.prefilter_cap) + o.prefilter_cap;
 }
 
-// Tiny deterministic generator (xorshift32) for the sample's positions.
-uint32_t nextRandom(uint32_t* state) {
-  uint32_t x = *state;
-  x ^= x << 13;
-  x ^= x >> 17;
-  x ^= x << 5;
-  return *state = x;
-}
+// The sample's positions: pixels whose window lies inside a width x height image, drawn from
+// `seed` by a tiny deterministic generator (xorshift32).
+class SamplePositions {
+ public:
+  SamplePositions(uint32_t seed, int width, int height, int r)
+      : state_(seed * 2654435761u + 0x9E3779B9u), width_(width), height_(height), r_(r) {
+    if (state_ == 0) state_ = 1;
+  }
+  void next(int* x, int* y) {
+    *x = r_ + static_cast<int>(random() % static_cast<uint32_t>(width_ - 2 * r_));
+    *y = r_ + static_cast<int>(random() % static_cast<uint32_t>(height_ - 2 * r_));
+  }
+
+ private:
+  uint32_t random() {
+    state_ ^= state_ << 13;
+    state_ ^= state_ >> 17;
+    state_ ^= state_ << 5;
+    return state_;
+  }
+  uint32_t state_;
+  int width_, height_, r_;
+};
 
 }  // namespace
 
@@ -110,11 +126,10 @@ void SampleVerifier::fillPatch(const cv::Mat& grey, const MatcherOptions& o, int
   }
 }
 
-int SampleVerifier::verify(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
-                           const MatchingEvidence& e, uint32_t seed, int pixels, std::string* reason) {
-  const int W = left.cols, H = left.rows, window = o.window_size, r = window / 2;
+SampleVerifier::Pixel SampleVerifier::recompute(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
+                                                int x, int y) {
+  const int W = left.cols, window = o.window_size, r = window / 2;
   const int D = o.disparity_range, dmin = o.min_disparity, dmax = dmin + D - 1;
-  if (pixels <= 0 || W < window || H < window) return 0;
   // Patches: the left one over every column a cost of the pixel or of the right view at its
   // column reads, the right one likewise.
   const int lo_shift = std::min(0, dmin), hi_shift = std::max(0, dmax);
@@ -122,58 +137,95 @@ int SampleVerifier::verify(const cv::Mat& left, const cv::Mat& right, const Matc
   left_costs_.resize(D);
   reversed_costs_.resize(D + kCurveLanes);
   right_costs_.resize(D + kCurveLanes);
-  uint32_t state = seed * 2654435761u + 0x9E3779B9u;
-  if (state == 0) state = 1;
+  fillPatch(left, o, y, x - r + lo_shift, columns, &left_patch_);
+  fillPatch(right, o, y, x - r - hi_shift, columns, &right_patch_);
+  costCurves(left_patch_.data(), right_patch_.data(), columns + kCurveLanes, window, lo_shift, hi_shift, dmin, D,
+             reversed_costs_.data(), right_costs_.data());
+  for (int k = 0; k < D; ++k) left_costs_[k] = reversed_costs_[D - 1 - k];
+  auto inside = [&](int column) { return column >= r && column <= W - 1 - r; };
+  int best = -1, second = -1, view = -1;
+  for (int k = 0; k < D; ++k) {
+    if (inside(x - (dmin + k)) && (best < 0 || left_costs_[k] < left_costs_[best])) best = k;
+    if (inside(x + dmin + k) && (view < 0 || right_costs_[k] < right_costs_[view])) view = k;
+  }
+  for (int k = 0; best >= 0 && k < D; ++k) {
+    if (inside(x - (dmin + k)) && std::abs(k - best) >= 2 && (second < 0 || left_costs_[k] < left_costs_[second])) {
+      second = k;
+    }
+  }
+  auto costAt = [&](int k) -> Cost {
+    return k >= 0 && k < D && inside(x - (dmin + k)) ? static_cast<Cost>(left_costs_[k]) : kMaxCost;
+  };
+  auto disparityOf = [&](int k) { return k < 0 ? kInvalidDisparity16 : static_cast<int16_t>(dmin + k); };
+  Pixel p;
+  p.best = disparityOf(best);
+  p.best_cost = best < 0 ? kMaxCost : costAt(best);
+  p.second = disparityOf(second);
+  p.second_cost = second < 0 ? kMaxCost : costAt(second);
+  p.right = disparityOf(view);
+  p.disparity = best < 0 ? kInvalidDisparity16
+                         : refineSubpixel(dmin + best, costAt(best - 1), p.best_cost, costAt(best + 1), o.subpixel);
+  return p;
+}
+
+namespace {
+
+// Counts a difference; the first one goes to `reason`.
+bool same(long expected, long found, const char* plane, int x, int y, int* wrong, std::string* reason) {
+  if (expected == found) return true;
+  if (*wrong == 0 && reason) {
+    char text[160];
+    std::snprintf(text, sizeof(text), "pixel (%d, %d): %s %ld on the device, %ld recomputed on the host", x, y, plane,
+                  found, expected);
+    *reason = text;
+  }
+  ++*wrong;
+  return false;
+}
+
+}  // namespace
+
+int SampleVerifier::verify(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
+                           const MatchingEvidence& e, uint32_t seed, int pixels, std::string* reason) {
+  if (pixels <= 0 || left.cols < o.window_size || left.rows < o.window_size) return 0;
+  SamplePositions positions(seed, left.cols, left.rows, o.window_size / 2);
   int wrong = 0;
-  for (int n = 0; n < pixels; ++n) {
-    const int x = r + static_cast<int>(nextRandom(&state) % static_cast<uint32_t>(W - 2 * r));
-    const int y = r + static_cast<int>(nextRandom(&state) % static_cast<uint32_t>(H - 2 * r));
-    fillPatch(left, o, y, x - r + lo_shift, columns, &left_patch_);
-    fillPatch(right, o, y, x - r - hi_shift, columns, &right_patch_);
-    costCurves(left_patch_.data(), right_patch_.data(), columns + kCurveLanes, window, lo_shift, hi_shift, dmin, D,
-               reversed_costs_.data(), right_costs_.data());
-    for (int k = 0; k < D; ++k) left_costs_[k] = reversed_costs_[D - 1 - k];
-    auto inside = [&](int column) { return column >= r && column <= W - 1 - r; };
-    int best = -1, second = -1, view = -1;
-    for (int k = 0; k < D; ++k) {
-      if (inside(x - (dmin + k)) && (best < 0 || left_costs_[k] < left_costs_[best])) best = k;
-      if (inside(x + dmin + k) && (view < 0 || right_costs_[k] < right_costs_[view])) view = k;
+  for (int n = 0, x, y; n < pixels; ++n) {
+    positions.next(&x, &y);
+    const Pixel p = recompute(left, right, o, x, y);
+    same(p.best, e.best_disparity.ptr<int16_t>(y)[x], "best disparity", x, y, &wrong, reason) &&
+        same(p.best_cost, e.best_cost.ptr<Cost>(y)[x], "best cost", x, y, &wrong, reason) &&
+        same(p.second, e.second_disparity.ptr<int16_t>(y)[x], "second disparity", x, y, &wrong, reason) &&
+        same(p.second_cost, e.second_cost.ptr<Cost>(y)[x], "second cost", x, y, &wrong, reason) &&
+        same(p.right, e.right_disparity.ptr<int16_t>(y)[x], "right-view disparity", x, y, &wrong, reason) &&
+        same(p.disparity, e.disparity.ptr<int16_t>(y)[x], "disparity", x, y, &wrong, reason);
+  }
+  return wrong;
+}
+
+int SampleVerifier::verifyCompact(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
+                                  const CompactChecks& checks, const cv::Mat& disparity, uint32_t seed, int pixels,
+                                  std::string* reason) {
+  if (pixels <= 0 || left.cols < o.window_size || left.rows < o.window_size) return 0;
+  const CostThresholds thresholds = costThresholds(checks.cost_low, checks.cost_high, o.window_size);
+  const int64_t factor = kUniquenessRatioOne + uniquenessRatioSteps(checks.uniqueness_ratio);
+  SamplePositions positions(seed, left.cols, left.rows, o.window_size / 2);
+  int wrong = 0;
+  for (int n = 0, x, y; n < pixels; ++n) {
+    positions.next(&x, &y);
+    const Pixel p = recompute(left, right, o, x, y);
+    bool valid = p.best != kInvalidDisparity16;
+    if (valid && checks.left_right) {
+      // the right view at x - d: that column's own curve (x - d is a candidate column)
+      const int16_t view = recompute(left, right, o, x - p.best, y).right;
+      valid = view != kInvalidDisparity16 && std::abs(view - p.best) <= checks.left_right_max_diff;
     }
-    for (int k = 0; best >= 0 && k < D; ++k) {
-      if (inside(x - (dmin + k)) && std::abs(k - best) >= 2 && (second < 0 || left_costs_[k] < left_costs_[second])) {
-        second = k;
-      }
+    if (valid && checks.uniqueness && p.second_cost != kMaxCost) {
+      valid = static_cast<int64_t>(p.second_cost) * kUniquenessRatioOne >= static_cast<int64_t>(p.best_cost) * factor;
     }
-    auto costAt = [&](int k) -> Cost {
-      return k >= 0 && k < D && inside(x - (dmin + k)) ? static_cast<Cost>(left_costs_[k]) : kMaxCost;
-    };
-    auto disparityOf = [&](int k) { return k < 0 ? kInvalidDisparity16 : static_cast<int16_t>(dmin + k); };
-    const Cost best_cost = best < 0 ? kMaxCost : costAt(best);
-    const int16_t disparity = best < 0 ? kInvalidDisparity16
-                                       : refineSubpixel(dmin + best, costAt(best - 1), best_cost, costAt(best + 1),
-                                                        o.subpixel);
-    const struct {
-      const char* plane;
-      long expected, found;
-    } checks[] = {
-        {"best disparity", disparityOf(best), e.best_disparity.ptr<int16_t>(y)[x]},
-        {"best cost", best_cost, e.best_cost.ptr<Cost>(y)[x]},
-        {"second disparity", disparityOf(second), e.second_disparity.ptr<int16_t>(y)[x]},
-        {"second cost", second < 0 ? kMaxCost : costAt(second), e.second_cost.ptr<Cost>(y)[x]},
-        {"right-view disparity", disparityOf(view), e.right_disparity.ptr<int16_t>(y)[x]},
-        {"disparity", disparity, e.disparity.ptr<int16_t>(y)[x]},
-    };
-    for (const auto& c : checks) {
-      if (c.expected == c.found) continue;
-      if (wrong == 0 && reason) {
-        char text[160];
-        std::snprintf(text, sizeof(text), "pixel (%d, %d): %s %ld on the device, %ld recomputed on the host", x, y,
-                      c.plane, c.found, c.expected);
-        *reason = text;
-      }
-      ++wrong;
-      break;
-    }
+    if (valid && checks.cost_thresholds) valid = p.best_cost >= thresholds.low && p.best_cost <= thresholds.high;
+    same(valid ? p.disparity : kInvalidDisparity16, disparity.ptr<int16_t>(y)[x], "compact disparity", x, y, &wrong,
+         reason);
   }
   return wrong;
 }

@@ -19,6 +19,7 @@
 
 #include "embedded_stereo/core/matcher_options.h"
 #include "embedded_stereo/core/matching_evidence.h"
+#include "fpga_driver.h"
 
 namespace embedded_stereo {
 namespace fpga {
@@ -33,7 +34,21 @@ class SampleVerifier {
   int verify(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
              const MatchingEvidence& evidence, uint32_t seed, int pixels, std::string* reason);
 
+  // The same for the compact mode: the disparity after `checks` (CV_16SC1, the device's words)
+  // against the pixel recomputed and checked here (the left-right check from the right view
+  // recomputed at x - d).
+  int verifyCompact(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
+                    const CompactChecks& checks, const cv::Mat& disparity, uint32_t seed, int pixels,
+                    std::string* reason);
+
  private:
+  // A pixel recomputed: its evidence as the planes hold it.
+  struct Pixel {
+    int16_t best, second, right, disparity;
+    Cost best_cost, second_cost;
+  };
+  Pixel recompute(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o, int x, int y);
+
   // The prefiltered window rows of one image over a span of columns (0 outside the image).
   void fillPatch(const cv::Mat& grey, const MatcherOptions& o, int y, int first_column, int columns,
                  std::vector<uint16_t>* patch);

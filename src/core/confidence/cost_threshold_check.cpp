@@ -40,16 +40,22 @@ int costThresholdRow(const Cost* __restrict cost, const uint8_t* __restrict m,
 
 int CostThresholdCheck::evaluateRow(const MatchingEvidence& e, int y, const uint8_t* matched,
                                     uint8_t* keep, float* score) const {
-  // Thresholds per window pixel -> integer thresholds on the window's SAD; the tolerance
-  // absorbs rounding of values such as 128 / 49 (thesis 128 for a 7x7 window).
   const double area = static_cast<double>(e.window_size) * e.window_size;
   const double low = low_ * area, high = high_ * area;
-  const Cost low_cost = static_cast<Cost>(std::ceil(low - 1e-6));
-  const Cost high_cost = static_cast<Cost>(std::min(std::floor(high + 1e-6), 2147483646.0));
+  const CostThresholds t = costThresholds(low_, high_, e.window_size);
   const float span = static_cast<float>(high - low);
   const float inv_span = span > 0.0f ? 1.0f / span : 0.0f;
   return costThresholdRow(e.best_cost.ptr<Cost>(y), matched, keep, score, e.best_cost.cols,
-                          low_cost, high_cost, static_cast<float>(high), inv_span);
+                          t.low, t.high, static_cast<float>(high), inv_span);
+}
+
+CostThresholds costThresholds(double low_per_pixel, double high_per_pixel, int window_size) {
+  const double area = static_cast<double>(window_size) * window_size;
+  const double low = low_per_pixel * area, high = high_per_pixel * area;
+  CostThresholds t;
+  t.low = static_cast<Cost>(std::max(std::ceil(low - 1e-6), -2147483647.0));
+  t.high = static_cast<Cost>(std::min(std::floor(high + 1e-6), 2147483646.0));
+  return t;
 }
 
 }  // namespace embedded_stereo

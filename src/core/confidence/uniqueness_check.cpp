@@ -15,13 +15,15 @@ namespace {
 EMBEDDED_STEREO_ROW_CLONES
 int uniquenessRow(const Cost* __restrict best, const Cost* __restrict second,
                   const uint8_t* __restrict m, uint8_t* __restrict k, float* __restrict sc,
-                  int cols, float factor) {
+                  int cols, double factor) {
   int failed = 0;
-  // Branch-free so that the compiler vectorises it.
+  // Branch-free so that the compiler vectorises it. The products are integers below 2^53 (costs
+  // below 2^31 times a factor below 2^16), so double arithmetic is exact.
   for (int x = 0; x < cols; ++x) {
-    const float b = static_cast<float>(best[x]), s = static_cast<float>(second[x]);
+    const float b = static_cast<float>(best[x]);
     const int has_second = second[x] != kMaxCost;
-    const int fail = m[x] & has_second & (s < b * factor);
+    const int fail = m[x] & has_second &
+                     (static_cast<double>(second[x]) * kUniquenessRatioOne < static_cast<double>(best[x]) * factor);
     failed += fail;
     k[x] = static_cast<uint8_t>(k[x] & (fail ^ 1));
     // Relative gap 1 - best / second, in [0, 1] for passing pixels (second >= best).
@@ -37,9 +39,8 @@ int uniquenessRow(const Cost* __restrict best, const Cost* __restrict second,
 
 int UniquenessCheck::evaluateRow(const MatchingEvidence& e, int y, const uint8_t* matched,
                                  uint8_t* keep, float* score) const {
-  // Compared in single precision (exact for costs below 2^24, i.e. any 8-bit window).
-  return uniquenessRow(e.best_cost.ptr<Cost>(y), e.second_cost.ptr<Cost>(y), matched, keep,
-                       score, e.best_cost.cols, static_cast<float>(1.0 + ratio_));
+  return uniquenessRow(e.best_cost.ptr<Cost>(y), e.second_cost.ptr<Cost>(y), matched, keep, score,
+                       e.best_cost.cols, static_cast<double>(kUniquenessRatioOne + uniquenessRatioSteps(ratio_)));
 }
 
 }  // namespace embedded_stereo

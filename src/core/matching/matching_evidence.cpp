@@ -30,7 +30,9 @@ void MatchingEvidence::invalidateRows(int y0, int y1) {
   right_disparity.rowRange(rows).setTo(kInvalidDisparity16);
 }
 
-void MatchingEvidence::toFloatDisparity(cv::Mat* out) const {
+void MatchingEvidence::toFloatDisparity(cv::Mat* out) const { embedded_stereo::toFloatDisparity(disparity, out); }
+
+void toFloatDisparity(const cv::Mat& disparity, cv::Mat* out) {
   out->create(disparity.size(), CV_32FC1);
   const float scale = 1.0f / kSubpixelScale;
   for (int y = 0; y < disparity.rows; ++y) {

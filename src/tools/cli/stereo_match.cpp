@@ -252,10 +252,21 @@ int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::os
   ConfidenceStatistics statistics;
   std::vector<double> run_ms;
   const int runs = std::max(1, args.repeat);
+  // The FPGA backend's compact mode when the disparity is all that is asked and the checks are
+  // what the device runs: one word a pixel back, the same disparity.
+  FpgaBackend* fpga = args.backend == "embedded_stereo/fpga" ? static_cast<FpgaBackend*>(backend.get()) : nullptr;
+  const bool compact = fpga && FpgaBackend::compactFits(args.options.confidence);
   for (int run = 0; run < runs; ++run) {
     const auto start = std::chrono::steady_clock::now();
-    s = backend->compute(left_grey, right_grey, &evidence);
-    if (s.ok()) s = filter.apply(evidence, &disparity, &confidence, &statistics);
+    if (compact) {
+      s = fpga->computeCompact(left_grey, right_grey, args.options.confidence, &disparity, &evidence.backend);
+      statistics = ConfidenceStatistics();
+      statistics.pixels = disparity.rows * disparity.cols;
+      statistics.valid = s.ok() ? cv::countNonZero(disparity == disparity) : 0;  // NaN != NaN
+    } else {
+      s = backend->compute(left_grey, right_grey, &evidence);
+      if (s.ok()) s = filter.apply(evidence, &disparity, &confidence, &statistics);
+    }
     const auto end = std::chrono::steady_clock::now();
     if (!s.ok()) {
       err << "stereo_match: " << s.message() << "\n";
@@ -276,6 +287,7 @@ int runStereoMatch(int argc, const char* const* argv, std::ostream& out, std::os
   }
   out << "valid_fraction: "
       << (statistics.pixels ? static_cast<double>(statistics.valid) / statistics.pixels : 0.0) << "\n";
+  if (compact) out << "checks: on the device (compact mode, no counts per check)\n";
   for (const auto& rejection : statistics.rejected) {
     out << "rejected_" << rejection.first << ": " << rejection.second << "\n";
   }

@@ -2,9 +2,19 @@
 // Scores are in [0, 1]; "distance" checks score 1 - distance / (threshold + 1).
 #pragma once
 
+#include <cmath>
+
 #include "embedded_stereo/core/confidence/confidence_check.h"
 
 namespace embedded_stereo {
+
+// The cost thresholds per window pixel (grey levels) as integer window costs: a pixel fails
+// when its best cost is below `low` or above `high`. The tolerance absorbs rounding of values
+// such as 128 / 49 (thesis 128 for a 7x7 window).
+struct CostThresholds {
+  Cost low, high;
+};
+CostThresholds costThresholds(double low_per_pixel, double high_per_pixel, int window_size);
 
 // Minimum-SAD window thresholds (thesis 6.5.2): passes if cost_low <= best_cost / window^2
 // <= cost_high (grey levels per window pixel; compared as integer SAD bounds
@@ -40,10 +50,17 @@ class TextureCheck : public ConfidenceCheck {
   double threshold_;
 };
 
-// Uniqueness: passes if second_cost >= best_cost * (1 + ratio) (single precision, exact for
-// 8-bit costs); no second candidate (second_cost == kMaxCost) passes with score 1. Score
-// 1 - best_cost / second_cost, the relative cost gap (0 if both are 0: a perfect tie passes
-// the rule but carries no confidence).
+// Uniqueness: passes if second_cost * 4096 >= best_cost * (4096 + round(ratio * 4096)): the
+// ratio to the nearest step of 1/4096, compared exactly in integers (the FPGA core's
+// comparator, its UNIQUENESS_RATIO register). The single-precision comparison it replaces
+// rejected a second best of exactly 1.2 times the best at 0.2 (1.2f > 1.2) and kept one of
+// exactly 1.15 times at 0.15 (1.15f < 1.15); the rule keeps both, as it reads.
+// No second candidate (second_cost == kMaxCost) passes with score 1.
+// Score 1 - best_cost / second_cost, the relative cost gap (0 if both are 0: a perfect tie
+// passes the rule but carries no confidence).
+constexpr int kUniquenessRatioOne = 4096;
+// round(ratio * kUniquenessRatioOne), the ratio's fixed-point form (ratios 0..10).
+inline int uniquenessRatioSteps(double ratio) { return static_cast<int>(std::lround(ratio * kUniquenessRatioOne)); }
 class UniquenessCheck : public ConfidenceCheck {
  public:
   explicit UniquenessCheck(double ratio) : ratio_(ratio) {}
