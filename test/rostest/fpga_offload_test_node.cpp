@@ -36,7 +36,7 @@ TEST(FpgaOffload, EveryFrameComesOutOnceEqualToTheCpusWhateverTheDeviceDoes) {
   int frames = 40;
   double rate_hz = 4.0;
   double output_timeout = 30.0;
-  bool expect_timeouts = true, expect_gone = true;
+  bool expect_timeouts = true, expect_gone = true, expect_lies = false;
   pnh.param("namespace", ns, ns);
   pnh.param("manager", manager, manager);
   pnh.param("config", config, config);
@@ -45,6 +45,7 @@ TEST(FpgaOffload, EveryFrameComesOutOnceEqualToTheCpusWhateverTheDeviceDoes) {
   pnh.param("output_timeout", output_timeout, output_timeout);
   pnh.param("expect_timeouts", expect_timeouts, expect_timeouts);
   pnh.param("expect_gone", expect_gone, expect_gone);
+  pnh.param("expect_lies", expect_lies, expect_lies);
   tools::StereoOptions options;
   ASSERT_TRUE(tools::loadOptionsYamlFile(config, &options).ok()) << config;
 
@@ -84,7 +85,7 @@ TEST(FpgaOffload, EveryFrameComesOutOnceEqualToTheCpusWhateverTheDeviceDoes) {
   ASSERT_EQ(harness.diagnosticSummary("disparity", "backend").rfind("on the device", 0), 0u)
       << "the backend never reached the device: " << harness.diagnosticSummary("disparity", "backend");
 
-  int from_device = 0, from_fallback = 0, timeouts = 0, gone = 0;
+  int from_device = 0, from_fallback = 0, timeouts = 0, gone = 0, implausible = 0, input = 0;
   bool device_after_gone = false;
   ros::WallRate rate(rate_hz);  // a camera's pace: the respawned emulator comes back meanwhile
   for (int i = 0; i < frames; ++i) {
@@ -120,6 +121,8 @@ TEST(FpgaOffload, EveryFrameComesOutOnceEqualToTheCpusWhateverTheDeviceDoes) {
       ++from_fallback;
       timeouts += backend.find("timeout") != std::string::npos;
       gone += backend.find("device gone") != std::string::npos;
+      implausible += backend.find("implausible results") != std::string::npos;
+      input += backend.find("input checksum mismatch") != std::string::npos;
     }
     std::printf("frame %2d: %s\n", i, backend.c_str());
   }
@@ -141,6 +144,12 @@ TEST(FpgaOffload, EveryFrameComesOutOnceEqualToTheCpusWhateverTheDeviceDoes) {
   if (expect_gone) {
     EXPECT_GE(gone, 1) << "the frame of the emulator's exit from the fallback";
     EXPECT_TRUE(device_after_gone) << "back on the device once the respawned emulator answered";
+  }
+  if (expect_lies) {
+    EXPECT_GE(implausible, 1) << "a frame of garbage results (or cycles) from the fallback";
+    EXPECT_GE(input, 1) << "a frame matched from changed input from the fallback";
+    EXPECT_GE(harness.waitForDiagnostic("disparity", "faults: implausible results", 1, 5.0, "backend"), 1);
+    EXPECT_GE(harness.waitForDiagnostic("disparity", "faults: input checksum", 1, 5.0, "backend"), 1);
   }
   // Diagnostics say so.
   const double diagnosed_timeouts =
