@@ -21,6 +21,11 @@
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/backends/fpga_backend.h"
 #include "embedded_stereo/hw/fpga_interface.h"
+#include "../src/backends/fpga/fpga_driver.h"
+#include "../src/backends/fpga/pixel_words.h"
+#include "../src/backends/fpga/sad_core_model.h"
+#include "../src/backends/fpga/timing_model.h"
+#include "../src/backends/fpga/verilated_sad_core.h"
 
 namespace embedded_stereo {
 namespace {
@@ -80,6 +85,62 @@ class Emulator {
  private:
   pid_t pid_ = -1;
 };
+
+// One frame of the compact mode on the modern part (hw/registers.yaml's second part: the same
+// RTL with more lanes), its bands run through that configuration under Verilator as the driver
+// would run them; their words checked against the device model's. Frame rates from the RTL's
+// cycles and from the timing model with those lanes, each with the CPU bus.
+struct ModernFrame {
+  double rtl_fps = 0, modelled_fps = 0;
+  bool same_words = true;
+};
+ModernFrame modernPartFrame(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
+                            const ConfidenceOptions& checks) {
+  using namespace fpga;
+  ModernFrame f;
+  std::vector<uint16_t> rtl_sram(kSramWords, 0), model_sram(kSramWords, 0);
+  ModernVerilatedSadCore core(rtl_sram.data());
+  core.powerUp();
+  SadCoreScratch scratch;
+  uint64_t rtl_cycles = 0, model_cycles = 0, bus_words = 0;
+  const int W = left.cols;
+  for (const Band& band : planBands(W, left.rows, o.window_size, o.prefilter == Prefilter::kSobelX,
+                                    result::kCompactWords)) {
+    BandRegisters b;
+    b.width = W;
+    b.height = band.input_rows;
+    b.stride = rowWords(W);
+    b.window = o.window_size;
+    b.min_disparity = o.min_disparity;
+    b.range = o.disparity_range;
+    b.prefilter = o.prefilter == Prefilter::kSobelX ? 1 : 0;
+    b.prefilter_cap = o.prefilter_cap;
+    b.output_first_row = band.output_first - band.input_first;
+    b.output_rows = band.output_rows;
+    b.result_words = result::kCompactWords;
+    setCompactRegisters(compactChecksOf(checks), o.subpixel, o.window_size, &b);
+    b.right_base = b.inputWords();
+    b.result_base = 2 * b.inputWords();
+    for (int i = 0; i < band.input_rows; ++i) {
+      packRow(left.ptr<uint8_t>(band.input_first + i), W, rtl_sram.data() + b.left_base + i * b.stride);
+      packRow(right.ptr<uint8_t>(band.input_first + i), W, rtl_sram.data() + b.right_base + i * b.stride);
+    }
+    std::copy(rtl_sram.begin(), rtl_sram.begin() + 2 * b.inputWords(), model_sram.begin());
+    for (const BandRegisters::RegisterValue& r : b.registerValues()) core.busWrite(r.first, r.second);
+    core.busWrite(reg::CONTROL, bits::CONTROL_START);
+    rtl_cycles += core.runWhileBusy(uint64_t(1) << 32);
+    runSadCore(b, model_sram.data(), &scratch);
+    f.same_words = f.same_words && std::equal(rtl_sram.begin() + b.result_base,
+                                              rtl_sram.begin() + b.result_base + b.resultWords(),
+                                              model_sram.begin() + b.result_base);
+    model_cycles += runTiming(b, kParts[1].lanes).cycles;
+    bus_words += runTiming(b, kParts[1].lanes).bus_words;
+  }
+  const double bus_s = bus_words * timing::kCpuBusWordSeconds;
+  f.rtl_fps = 1.0 / (rtl_cycles / timing::kLogicClockHz + bus_s);
+  f.modelled_fps = 1.0 / (model_cycles / timing::kLogicClockHz + bus_s);
+  return f;
+}
 
 }  // namespace
 
@@ -165,11 +226,10 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
                 c.height, c.disparity_range, c.window_size, c.window_size,
                 statusValue(status, "modelled hardware frame rate (Hz)").c_str(),
                 s.ok() ? statusValue(measured, "modelled hardware frame rate (Hz)").c_str() : "0", host_ms);
-    // The compact mode: the case's checks on the device (the defaults: left-right and
-    // uniqueness; plain SAD: none), one word a pixel back; host CPU of the whole
+    // The compact mode: the defaults' checks on the device (left-right and uniqueness; the
+    // case's prefilter and subpixel), one word a pixel back; host CPU of the whole
     // computeCompact(), the sample included.
-    ConfidenceOptions checks;
-    checks.left_right_check = checks.uniqueness_check = c.defaults;
+    const ConfidenceOptions checks;
     FpgaBackend compact;
     Status cs = compact.initialize({{"device", "shm:" + name}, {"fallback", "none"}, {"device_timeout", "10"}});
     if (cs.ok()) cs = compact.configure(o);
@@ -191,7 +251,7 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
     }
     const double compact_ms = median(compact_host);
     std::printf("  %-28s | %9s %5s ms %5s ms | compact: one word a pixel; host %.2f ms, %.1f%% of cpu 1t\n",
-                "  compact", statusValue(compact.status(), "modelled hardware frame rate (Hz)").c_str(),
+                "  compact, defaults' checks", statusValue(compact.status(), "modelled hardware frame rate (Hz)").c_str(),
                 statusValue(compact.status(), "modelled device time (ms)").c_str(),
                 statusValue(compact.status(), "modelled CPU bus time (ms)").c_str(), compact_ms,
                 100.0 * compact_ms / one_ms);
@@ -199,6 +259,13 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
                 c.height, c.disparity_range, c.window_size, c.window_size,
                 statusValue(compact.status(), "modelled hardware frame rate (Hz)").c_str(),
                 statusValue(compact_rtl.status(), "modelled hardware frame rate (Hz)").c_str(), compact_ms);
+    // The same frame on the modern part's configuration (the host's work is the same).
+    const ModernFrame modern = modernPartFrame(left, right, o, checks);
+    std::printf("  %-28s | %9.2f fps with %d lanes (RTL %.2f)%s\n", "  compact, modern part", modern.modelled_fps,
+                fpga::kParts[1].lanes, modern.rtl_fps, modern.same_words ? "" : ": RTL WORDS DIFFER FROM THE MODEL");
+    std::printf("fpga_fps: %dx%d/%d/%dx%d compact upload modelled=%.2f rtl=%.2f host_ms=%.3f part=%s\n", c.width,
+                c.height, c.disparity_range, c.window_size, c.window_size, modern.modelled_fps, modern.rtl_fps,
+                compact_ms, fpga::kParts[1].name);
   }
 }
 

@@ -65,7 +65,25 @@ add_custom_command(
           -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator.log
   DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG}
   COMMENT "Verilating hw/rtl/stereo_sad_core.v")
-add_custom_target(embedded_stereo_verilated DEPENDS ${VERILATED_LIBRARY})
+# The modern part's configuration (hw/registers.yaml's second part: the same RTL with more
+# lanes), Verilated beside it under its own prefix, for its co-simulation and frame rates.
+execute_process(COMMAND /usr/bin/python3 -c
+                "import yaml; print(yaml.safe_load(open('${PROJECT_SOURCE_DIR}/hw/registers.yaml'))['parts'][1]['lanes'])"
+                OUTPUT_VARIABLE MODERN_PART_LANES OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _lanes_status)
+if(NOT _lanes_status EQUAL 0)
+  message(FATAL_ERROR "cannot read the modern part's lanes from hw/registers.yaml")
+endif()
+set(VERILATED_MODERN_DIR ${EMBEDDED_STEREO_GENERATED_DIR}/verilated_modern)
+set(VERILATED_MODERN_LIBRARY ${VERILATED_MODERN_DIR}/Vstereo_sad_core_modern__ALL.a)
+add_custom_command(
+  OUTPUT ${VERILATED_MODERN_LIBRARY} ${VERILATED_MODERN_DIR}/Vstereo_sad_core_modern.h
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${VERILATED_MODERN_DIR}
+  COMMAND /usr/bin/verilator --cc --build -j 2 -O3 -Wall --top-module stereo_sad_core -GLANES=${MODERN_PART_LANES}
+          --prefix Vstereo_sad_core_modern --Mdir ${VERILATED_MODERN_DIR} -I${PROJECT_SOURCE_DIR}/hw/rtl
+          -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator_modern.log
+  DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG} ${PROJECT_SOURCE_DIR}/hw/registers.yaml
+  COMMENT "Verilating hw/rtl/stereo_sad_core.v with ${MODERN_PART_LANES} lanes (the modern part)")
+add_custom_target(embedded_stereo_verilated DEPENDS ${VERILATED_LIBRARY} ${VERILATED_MODERN_LIBRARY})
 add_dependencies(embedded_stereo_verilated embedded_stereo_fpga_interface)
 
 # Backends: the interface, the CPU backend and the FPGA backend with its driver, links and
@@ -78,10 +96,11 @@ set_source_files_properties(${VERILATOR_RUNTIME} PROPERTIES COMPILE_FLAGS "-w -f
 add_library(embedded_stereo_backends ${BACKEND_SOURCES} ${VERILATOR_RUNTIME})
 add_dependencies(embedded_stereo_backends embedded_stereo_fpga_interface embedded_stereo_verilated)
 target_include_directories(embedded_stereo_backends PUBLIC ${EMBEDDED_STEREO_GENERATED_DIR}/include)
-target_include_directories(embedded_stereo_backends PRIVATE ${VERILATED_DIR} ${VERILATOR_ROOT}/include
-                           ${VERILATOR_ROOT}/include/vltstd)
+target_include_directories(embedded_stereo_backends PRIVATE ${VERILATED_DIR} ${VERILATED_MODERN_DIR}
+                           ${VERILATOR_ROOT}/include ${VERILATOR_ROOT}/include/vltstd)
 find_package(Threads REQUIRED)
-target_link_libraries(embedded_stereo_backends embedded_stereo_core rt ${VERILATED_LIBRARY} Threads::Threads)
+target_link_libraries(embedded_stereo_backends embedded_stereo_core rt ${VERILATED_LIBRARY} ${VERILATED_MODERN_LIBRARY}
+                      Threads::Threads)
 # Float results are the same bytes on every CPU (test/backends/cross_architecture_digest_test):
 # GCC fuses a * b + c into one FMA instruction (-ffp-contract=fast, one rounding instead of two)
 # wherever the target has one, as aarch64 always does and the x86-64 baseline does not. (x86-64

@@ -44,6 +44,12 @@ def check(spec):
         sys.exit("camera: min_width/height must be positive and at most max_width/height")
     if cam["max_buffers"] not in (1, 2):
         sys.exit("camera: max_buffers must be 1 or 2 (READY_0, READY_1)")
+    parts = spec["parts"]
+    if parts[0]["lanes"] != spec["limits"]["parallel_disparities"]:
+        sys.exit("parts: the first part is the device: its lanes must be limits.parallel_disparities")
+    for p in parts:
+        if p["lanes"] < 1 or p["lanes"] & (p["lanes"] - 1):
+            sys.exit(f"parts: {p['name']}: lanes must be a power of two")
     words = [w["word"] for w in spec["memory"]["result_words"]]
     if sorted(words) != list(range(spec["memory"]["result_words_per_pixel"])):
         sys.exit("result_words must number the words 0 .. result_words_per_pixel - 1 once each")
@@ -110,7 +116,12 @@ def cpp(spec):
             f"constexpr int kPassOverheadCycles = {t['pass_overhead_cycles']};",
             f"constexpr int kWriteOverheadCycles = {t['write_overhead_cycles']};",
             f"constexpr int kCompactWriteOverheadCycles = {t['compact_write_overhead_cycles']};",
-            "}  // namespace timing", "", "// Bands and results in SRAM.", "namespace result {",
+            "}  // namespace timing", "",
+            "// Synthesis configurations of the RTL (parts; the first is the device).",
+            "struct PartConfiguration {", "  const char* name;", "  const char* family;", "  int lanes;", "};",
+            "constexpr PartConfiguration kParts[] = {"] + [
+            f"    {{\"{p['name']}\", \"{p['family']}\", {p['lanes']}}}," for p in spec["parts"]] + [
+            "};", "", "// Bands and results in SRAM.", "namespace result {",
             f"constexpr int kPixelsPerWord = {mem['pixels_per_word']};",
             f"constexpr int kWordsPerPixel = {mem['result_words_per_pixel']};",
             f"constexpr int kWordsWithoutNeighbourCosts = {mem['result_words_without_neighbour_costs']};",

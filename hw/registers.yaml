@@ -29,6 +29,14 @@ limits:
   parallel_disparities: 4  # SAD lanes: disparities costed per logic cycle (what fits the S3E500, docs/fpga_core.md)
   prefilters: [none, xsobel]
 
+# Synthesis configurations of the same RTL (hw/synth.sh FAMILY): the M6's Spartan-3E, the
+# device this file describes (limits.parallel_disparities lanes), and a small modern part with
+# more lanes by the LANES parameter. The timing model and the co-simulation (fpga_rtl_test) cover
+# both; stereo_benchmark --fpga-only prints the frame rates of both.
+parts:
+  - {name: xc3s500e, family: xc3se, lanes: 4}
+  - {name: xc7a35t, family: xc7, lanes: 16}
+
 # The timing model: the cycles of the RTL core (hw/rtl/stereo_sad_core.v), which runs a band
 # as phases one after the other (docs/fpga_core.md): start (register read-in, band checks);
 # window + 1 + rows sweeps, each reading one input row of both images from SRAM at a column a

@@ -29,10 +29,13 @@ namespace {
 
 using namespace fpga;
 
-// The RTL core on its own SRAM, driven over its bus, and the device model on a copy.
-class RtlCore : public ::testing::Test {
+// The RTL core on its own SRAM, driven over its bus, and the device model on a copy; `Core`
+// is the Verilated configuration of part `kPart` of hw/registers.yaml (its lanes).
+template <class Core, int kPart>
+class RtlCoreOf : public ::testing::Test {
  protected:
-  RtlCore() : rtl_sram_(kSramWords, 0), model_sram_(kSramWords, 0), core_(rtl_sram_.data()) { core_.powerUp(); }
+  static constexpr int kLanes = kParts[kPart].lanes;
+  RtlCoreOf() : rtl_sram_(kSramWords, 0), model_sram_(kSramWords, 0), core_(rtl_sram_.data()) { core_.powerUp(); }
 
   void writeBand(const BandRegisters& b, uint16_t frame_id) {
     core_.busWrite(reg::FRAME_ID, frame_id);
@@ -80,7 +83,7 @@ class RtlCore : public ::testing::Test {
     EXPECT_EQ(read32(reg::INPUT_CHECKSUM_RIGHT_LO), model_sums.input_right) << what;
     const uint32_t cycles = read32(reg::CYCLES_LO);
     EXPECT_NEAR(static_cast<double>(cycles), static_cast<double>(ran), 2) << what << ": CYCLES is what the core ran";
-    const double modelled = static_cast<double>(runTiming(b).cycles);
+    const double modelled = static_cast<double>(runTiming(b, kLanes).cycles);
     EXPECT_NEAR(cycles / modelled, 1.0, 0.02) << what << ": RTL " << cycles << " cycles, timing model " << modelled;
     worst_ = std::max(worst_, std::abs(cycles / modelled - 1.0));
   }
@@ -123,9 +126,11 @@ class RtlCore : public ::testing::Test {
   }
 
   std::vector<uint16_t> rtl_sram_, model_sram_;
-  VerilatedSadCore core_;
+  Core core_;
   double worst_ = 0;
 };
+using RtlCore = RtlCoreOf<VerilatedSadCore, 0>;
+using ModernRtlCore = RtlCoreOf<ModernVerilatedSadCore, 1>;
 
 TEST_F(RtlCore, IdentityCapabilitiesAndLimitsAreTheInterfaces) {
   EXPECT_EQ(core_.busRead(reg::IDENTITY_MAGIC), kMagic);
@@ -157,6 +162,39 @@ TEST_F(RtlCore, RandomBandsEqualTheDeviceModel) {
     if (HasFailure()) return;
   }
   std::printf("timing model against the RTL over 120 bands: worst %.2f %%\n", 100 * worst_);
+}
+
+// The modern part's configuration (16 lanes: the same RTL, LANES by parameter): the same words as
+// the device model, its cycles within 2 % of the timing model with its lanes.
+TEST_F(ModernRtlCore, RandomBandsEqualTheDeviceModel) {
+  EXPECT_EQ(core_.busRead(reg::LIMIT_PARALLEL), kLanes);
+  std::mt19937 rng(20261223);
+  for (int i = 0; i < 60; ++i) {
+    const BandRegisters b = randomBand(&rng);
+    fill(b, &rng);
+    expectSameRun(b, static_cast<uint16_t>(i), describe(b));
+    if (HasFailure()) return;
+  }
+  BandRegisters wide;  // a full row with every disparity
+  wide.width = 640;
+  wide.height = 12;
+  wide.stride = 320;
+  wide.window = 11;
+  wide.range = 128;
+  wide.prefilter = 1;
+  wide.prefilter_cap = 31;
+  wide.output_first_row = 5;
+  wide.output_rows = 2;
+  wide.result_words = result::kCompactWords;
+  wide.checks = bits::CHECKS_LEFT_RIGHT | bits::CHECKS_UNIQUENESS | (1 << bits::CHECKS_SUBPIXEL_SHIFT);
+  wide.lr_max_diff = 1;
+  wide.uniqueness_ratio = 819;
+  wide.left_base = 0;
+  wide.right_base = 10000;
+  wide.result_base = 20000;
+  fill(wide, &rng);
+  expectSameRun(wide, 61, describe(wide));
+  std::printf("timing model against the %d-lane RTL over 61 bands: worst %.2f %%\n", kLanes, 100 * worst_);
 }
 
 // The core's limits: 640-pixel rows, window 11 and 3, 128 disparities from -128 and up to 255,

@@ -1,14 +1,32 @@
 #include "timing_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace embedded_stereo {
 namespace fpga {
 
-RunTiming runTiming(const BandRegisters& b) {
+namespace {
+
+// The cycles a pass runs past its last column in the RTL (hw/rtl/stereo_sad_core.v's PASS_TAIL):
+// the right-view tree's fill (its lanes skewed, log2(lanes) levels) or the selector chain's,
+// whichever is longer, and a margin of 4.
+int passTail(int lanes) {
+  int levels = 0;
+  while ((1 << levels) < lanes) ++levels;
+  const int skew = lanes - 1;
+  return std::max(2 * skew + levels + 4, skew + 4 + lanes) + 4;
+}
+
+}  // namespace
+
+RunTiming runTiming(const BandRegisters& b, int lanes) {
   const uint64_t width = b.width;
   const uint64_t sweeps = static_cast<uint64_t>(b.window) + 1 + b.output_rows;
-  const uint64_t passes = (b.range + limits::kParallelDisparities - 1) / limits::kParallelDisparities;
+  const uint64_t passes = (b.range + lanes - 1) / lanes;
+  // pass_overhead_cycles holds for the device's lanes; more lanes fill a longer pipeline.
+  const uint64_t pass_overhead =
+      timing::kPassOverheadCycles + passTail(lanes) - passTail(limits::kParallelDisparities);
   // The writer offers two words a cycle; the SRAM takes sram_clock / logic_clock (1.6) a cycle.
   // The compact mode's writer takes a pixel a cycle (its checks look up the right view at
   // x - d, one read a cycle), below what the SRAM takes.
@@ -19,7 +37,7 @@ RunTiming runTiming(const BandRegisters& b) {
                 timing::kWriteOverheadCycles;
   RunTiming t;
   t.cycles = timing::kStartCycles + sweeps * (width + timing::kSweepOverheadCycles) +
-             static_cast<uint64_t>(b.output_rows) * (passes * (width + timing::kPassOverheadCycles) + write_cycles);
+             static_cast<uint64_t>(b.output_rows) * (passes * (width + pass_overhead) + write_cycles);
   t.bus_words = 2 * static_cast<uint64_t>(b.inputWords()) + b.resultWords() + kRegisterAccessesPerRun;
   return t;
 }

@@ -25,7 +25,9 @@ inline double sramEfficiency(int batch) { return 2.0 * batch / (2.0 * batch + 1.
 // frame id, checksum and cycles read back).
 constexpr int kRegisterAccessesPerRun = 30;
 
-RunTiming runTiming(const BandRegisters& band);
+// `lanes`: the part's SAD lanes (kParts: the device's, limits::kParallelDisparities, or the
+// modern part's).
+RunTiming runTiming(const BandRegisters& band, int lanes = limits::kParallelDisparities);
 
 }  // namespace fpga
 }  // namespace embedded_stereo

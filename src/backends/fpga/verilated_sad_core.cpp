@@ -1,14 +1,16 @@
 #include "verilated_sad_core.h"
 
 #include "Vstereo_sad_core.h"
+#include "Vstereo_sad_core_modern.h"
 #include "device_memory.h"
 #include "verilated.h"
 
 namespace embedded_stereo {
 namespace fpga {
 
-VerilatedSadCore::VerilatedSadCore(uint16_t* sram)
-    : context_(new VerilatedContext), top_(new Vstereo_sad_core(context_.get())), memory_(sram) {
+template <class Top>
+BasicVerilatedSadCore<Top>::BasicVerilatedSadCore(uint16_t* sram)
+    : context_(new VerilatedContext), top_(new Top(context_.get())), memory_(sram) {
   top_->clk = 0;
   top_->reset = 0;
   top_->bus_write = 0;
@@ -16,9 +18,13 @@ VerilatedSadCore::VerilatedSadCore(uint16_t* sram)
   top_->eval();
 }
 
-VerilatedSadCore::~VerilatedSadCore() { top_->final(); }
+template <class Top>
+BasicVerilatedSadCore<Top>::~BasicVerilatedSadCore() {
+  top_->final();
+}
 
-void VerilatedSadCore::tick() {
+template <class Top>
+void BasicVerilatedSadCore<Top>::tick() {
   // The controller's answers for this cycle, then the rising edge (requests taken by both sides).
   top_->read_ready = memory_.readReady();
   top_->read_valid = memory_.readValid();
@@ -36,7 +42,8 @@ void VerilatedSadCore::tick() {
   top_->eval();
 }
 
-void VerilatedSadCore::powerUp() {
+template <class Top>
+void BasicVerilatedSadCore<Top>::powerUp() {
   top_->reset = 1;
   for (int i = 0; i < 4; ++i) tick();
   top_->reset = 0;
@@ -53,7 +60,8 @@ static int busAccessCycles(int* phase) {
   return cycles < 1 ? 1 : cycles;
 }
 
-void VerilatedSadCore::busWrite(uint32_t offset, uint16_t value) {
+template <class Top>
+void BasicVerilatedSadCore<Top>::busWrite(uint32_t offset, uint16_t value) {
   const int n = busAccessCycles(&bus_phase_);
   top_->bus_address = offset & 0x7FFF;
   top_->bus_write_data = value;
@@ -63,7 +71,8 @@ void VerilatedSadCore::busWrite(uint32_t offset, uint16_t value) {
   for (int i = 1; i < n; ++i) tick();
 }
 
-uint16_t VerilatedSadCore::busRead(uint32_t offset) {
+template <class Top>
+uint16_t BasicVerilatedSadCore<Top>::busRead(uint32_t offset) {
   const int n = busAccessCycles(&bus_phase_);
   top_->bus_address = offset & 0x7FFF;
   top_->bus_read = 1;
@@ -74,9 +83,11 @@ uint16_t VerilatedSadCore::busRead(uint32_t offset) {
   return value;
 }
 
-bool VerilatedSadCore::interrupt() const { return top_->irq; }
+template <class Top>
+bool BasicVerilatedSadCore<Top>::interrupt() const { return top_->irq; }
 
-uint64_t VerilatedSadCore::runWhileBusy(uint64_t max_cycles) {
+template <class Top>
+uint64_t BasicVerilatedSadCore<Top>::runWhileBusy(uint64_t max_cycles) {
   uint64_t n = 0;
   // The core's busy line, not the interrupt (IRQ_ENABLE may be clear).
   while (n < max_cycles && top_->busy) {
@@ -85,6 +96,9 @@ uint64_t VerilatedSadCore::runWhileBusy(uint64_t max_cycles) {
   }
   return n;
 }
+
+template class BasicVerilatedSadCore<Vstereo_sad_core>;
+template class BasicVerilatedSadCore<Vstereo_sad_core_modern>;
 
 }  // namespace fpga
 }  // namespace embedded_stereo

@@ -2,7 +2,9 @@
 // its SRAM ports served by SramControllerModel on the device's SRAM words, its register port
 // driven as the M6's 16-bit CPU bus drives it (an access every timing.cpu_bus_word_ns, the
 // logic clock running meanwhile). The co-simulation tests drive it register by register; the
-// emulator's `verilator` core (sad_core.h) runs bands through it.
+// emulator's `verilator` core (sad_core.h) runs bands through it. Two configurations of the same
+// RTL (hw/registers.yaml's parts): the device's (VerilatedSadCore) and the modern part's with
+// more lanes (ModernVerilatedSadCore, for its co-simulation and frame rates).
 #pragma once
 
 #include <cstdint>
@@ -11,17 +13,19 @@
 #include "sram_controller_model.h"
 
 class Vstereo_sad_core;
+class Vstereo_sad_core_modern;
 class VerilatedContext;
 
 namespace embedded_stereo {
 namespace fpga {
 
-class VerilatedSadCore {
+template <class Top>
+class BasicVerilatedSadCore {
  public:
-  explicit VerilatedSadCore(uint16_t* sram);
-  ~VerilatedSadCore();
-  VerilatedSadCore(const VerilatedSadCore&) = delete;
-  VerilatedSadCore& operator=(const VerilatedSadCore&) = delete;
+  explicit BasicVerilatedSadCore(uint16_t* sram);
+  ~BasicVerilatedSadCore();
+  BasicVerilatedSadCore(const BasicVerilatedSadCore&) = delete;
+  BasicVerilatedSadCore& operator=(const BasicVerilatedSadCore&) = delete;
 
   // Power-up reset: every register as after configuration of the FPGA.
   void powerUp();
@@ -37,10 +41,13 @@ class VerilatedSadCore {
   void tick();  // one logic clock cycle
 
   std::unique_ptr<VerilatedContext> context_;
-  std::unique_ptr<Vstereo_sad_core> top_;
+  std::unique_ptr<Top> top_;
   SramControllerModel memory_;
   int bus_phase_ = 0;  // thousandths of a logic cycle left over from the last bus access
 };
+
+using VerilatedSadCore = BasicVerilatedSadCore<Vstereo_sad_core>;
+using ModernVerilatedSadCore = BasicVerilatedSadCore<Vstereo_sad_core_modern>;
 
 }  // namespace fpga
 }  // namespace embedded_stereo
