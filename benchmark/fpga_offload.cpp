@@ -106,21 +106,8 @@ ModernFrame modernPartFrame(const cv::Mat& left, const cv::Mat& right, const Mat
   const int W = left.cols;
   for (const Band& band : planBands(W, left.rows, o.window_size, o.prefilter == Prefilter::kSobelX,
                                     result::kCompactWords)) {
-    BandRegisters b;
-    b.width = W;
-    b.height = band.input_rows;
-    b.stride = rowWords(W);
-    b.window = o.window_size;
-    b.min_disparity = o.min_disparity;
-    b.range = o.disparity_range;
-    b.prefilter = o.prefilter == Prefilter::kSobelX ? 1 : 0;
-    b.prefilter_cap = o.prefilter_cap;
-    b.output_first_row = band.output_first - band.input_first;
-    b.output_rows = band.output_rows;
-    b.result_words = result::kCompactWords;
-    setCompactRegisters(compactChecksOf(checks), o.subpixel, o.window_size, &b);
-    b.right_base = b.inputWords();
-    b.result_base = 2 * b.inputWords();
+    const CompactChecks compact = compactChecksOf(checks);
+    const BandRegisters b = bandRegisters(band, W, o, &compact);
     for (int i = 0; i < band.input_rows; ++i) {
       packRow(left.ptr<uint8_t>(band.input_first + i), W, rtl_sram.data() + b.left_base + i * b.stride);
       packRow(right.ptr<uint8_t>(band.input_first + i), W, rtl_sram.data() + b.right_base + i * b.stride);

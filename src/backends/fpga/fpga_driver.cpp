@@ -209,6 +209,26 @@ void setCompactRegisters(const CompactChecks& c, Subpixel subpixel, int window_s
   }
 }
 
+BandRegisters bandRegisters(const Band& band, int width, const MatcherOptions& o, const CompactChecks* compact) {
+  BandRegisters b;
+  b.width = width;
+  b.height = band.input_rows;
+  b.stride = rowWords(width);
+  b.window = o.window_size;
+  b.min_disparity = o.min_disparity;
+  b.range = o.disparity_range;
+  b.prefilter = o.prefilter == Prefilter::kSobelX ? 1 : 0;
+  b.prefilter_cap = o.prefilter_cap;
+  b.output_first_row = band.output_first - band.input_first;
+  b.output_rows = band.output_rows;
+  b.result_words = compact ? result::kCompactWords : resultWordsFor(o);
+  if (compact) setCompactRegisters(*compact, o.subpixel, o.window_size, &b);
+  b.left_base = 0;
+  b.right_base = b.inputWords();
+  b.result_base = 2 * b.inputWords();
+  return b;
+}
+
 bool checkCompactRow(const uint16_t* words, int W, int window, int dmin, int range) {
   const int r = window / 2, lowest = dmin * kSubpixelScale - kSubpixelScale / 2,
             highest = (dmin + range - 1) * kSubpixelScale + kSubpixelScale / 2;
@@ -370,22 +390,7 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
   const double started = threadCpuMs();
   DeviceMemory m = link_->memory();
   const int W = left.cols;
-  BandRegisters b;
-  b.width = W;
-  b.height = band.input_rows;
-  b.stride = (W + 1) / 2;
-  b.window = o.window_size;
-  b.min_disparity = o.min_disparity;
-  b.range = o.disparity_range;
-  b.prefilter = o.prefilter == Prefilter::kSobelX ? 1 : 0;
-  b.prefilter_cap = o.prefilter_cap;
-  b.output_first_row = band.output_first - band.input_first;
-  b.output_rows = band.output_rows;
-  b.result_words = compact ? result::kCompactWords : resultWordsFor(o);
-  if (compact) setCompactRegisters(*compact, o.subpixel, o.window_size, &b);
-  b.left_base = 0;
-  b.right_base = b.inputWords();
-  b.result_base = 2 * b.inputWords();
+  const BandRegisters b = bandRegisters(band, W, o, compact);
   // Upload (the device is idle: the SRAM is ours), each row packed here and copied through the
   // checksums the device's sweeps will give (INPUT_CHECKSUM_*): in sweep order, the rows the
   // sweeps read twice at the band's edges summed twice.

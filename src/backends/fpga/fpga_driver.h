@@ -81,6 +81,11 @@ bool compactChecksFit(const CompactChecks& checks);
 // `checks` (the cost thresholds as CostThresholdCheck turns them into window costs).
 void setCompactRegisters(const CompactChecks& checks, Subpixel subpixel, int window_size, BandRegisters* band);
 
+// The registers of `band` of a frame `width` pixels wide matched with `options`: the left
+// input at SRAM word 0, the right one after it, the results after both; the compact mode's
+// with `compact` (null: the evidence mode).
+BandRegisters bandRegisters(const Band& band, int width, const MatcherOptions& options, const CompactChecks* compact);
+
 // What went wrong with the device during a frame.
 enum class DeviceFault {
   kNone,
