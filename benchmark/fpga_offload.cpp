@@ -120,8 +120,9 @@ ModernFrame modernPartFrame(const cv::Mat& left, const cv::Mat& right, const Mat
     f.same_words = f.same_words && std::equal(rtl_sram.begin() + b.result_base,
                                               rtl_sram.begin() + b.result_base + b.resultWords(),
                                               model_sram.begin() + b.result_base);
-    model_cycles += runTiming(b, kParts[1].lanes).cycles;
-    bus_words += runTiming(b, kParts[1].lanes).bus_words;
+    const RunTiming modelled = runTiming(b, kParts[1].lanes);
+    model_cycles += modelled.cycles;
+    bus_words += modelled.bus_words;
   }
   const double bus_s = bus_words * timing::kCpuBusWordSeconds;
   f.rtl_fps = 1.0 / (rtl_cycles / timing::kLogicClockHz + bus_s);

@@ -251,24 +251,17 @@ Status FpgaBackend::computeCompact(const cv::Mat& left, const cv::Mat& right, co
   std::unique_lock<std::mutex> lock(s.mutex);
   std::string why;
   fpga::FrameReport report;
-  const bool device =
-      s.driver.hasCompactMode() || !s.on_device
-          ? s.runOnDevice(
-                left, o,
-                [&](std::string* reason) {
-                  if (!s.driver.hasCompactMode()) {
-                    *reason = "the device has no compact mode";
-                    return fpga::DeviceFault::kDeviceError;
-                  }
-                  return s.driver.matchCompact(left, right, o, checks, s.device_timeout, &s.compact_words, reason,
-                                               &report);
-                },
-                [&](std::string* reason) {
-                  return s.verifier.verifyCompact(left, right, o, checks, s.compact_words,
-                                                  static_cast<uint32_t>(s.frames_verified), s.verify_pixels, reason);
-                },
-                &why)
-          : (why = "the device has no compact mode", false);
+  // A device without the compact mode: matchCompact() refuses the frame (a device error).
+  const bool device = s.runOnDevice(
+      left, o,
+      [&](std::string* reason) {
+        return s.driver.matchCompact(left, right, o, checks, s.device_timeout, &s.compact_words, reason, &report);
+      },
+      [&](std::string* reason) {
+        return s.verifier.verifyCompact(left, right, o, checks, s.compact_words,
+                                        static_cast<uint32_t>(s.frames_verified), s.verify_pixels, reason);
+      },
+      &why);
   if (device) {
     s.last_report = report;
     toFloatDisparity(s.compact_words, disparity);

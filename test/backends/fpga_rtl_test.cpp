@@ -88,6 +88,17 @@ class RtlCoreOf : public ::testing::Test {
     worst_ = std::max(worst_, std::abs(cycles / modelled - 1.0));
   }
 
+  // `count` random bands back to back (no reset between them) through expectSameRun().
+  void expectRandomBands(unsigned seed, int count) {
+    std::mt19937 rng(seed);
+    for (int i = 0; i < count; ++i) {
+      const BandRegisters b = randomBand(&rng);
+      fill(b, &rng);
+      expectSameRun(b, static_cast<uint16_t>(i), describe(b));
+      if (HasFailure()) return;
+    }
+  }
+
   static BandRegisters randomBand(std::mt19937* rng) {
     BandRegisters b;
     b.window = 3 + 2 * static_cast<int>((*rng)() % 5);
@@ -154,13 +165,8 @@ TEST_F(RtlCore, IdentityCapabilitiesAndLimitsAreTheInterfaces) {
 // Random bands back to back (no reset between them): every result word, the checksum and the
 // frame id as the device model's; the measured cycles within 2 % of the timing model.
 TEST_F(RtlCore, RandomBandsEqualTheDeviceModel) {
-  std::mt19937 rng(20261216);
-  for (int i = 0; i < 120; ++i) {
-    const BandRegisters b = randomBand(&rng);
-    fill(b, &rng);
-    expectSameRun(b, static_cast<uint16_t>(i), describe(b));
-    if (HasFailure()) return;
-  }
+  expectRandomBands(20261216, 120);
+  if (HasFailure()) return;
   std::printf("timing model against the RTL over 120 bands: worst %.2f %%\n", 100 * worst_);
 }
 
@@ -168,13 +174,9 @@ TEST_F(RtlCore, RandomBandsEqualTheDeviceModel) {
 // the device model, its cycles within 2 % of the timing model with its lanes.
 TEST_F(ModernRtlCore, RandomBandsEqualTheDeviceModel) {
   EXPECT_EQ(core_.busRead(reg::LIMIT_PARALLEL), kLanes);
-  std::mt19937 rng(20261223);
-  for (int i = 0; i < 60; ++i) {
-    const BandRegisters b = randomBand(&rng);
-    fill(b, &rng);
-    expectSameRun(b, static_cast<uint16_t>(i), describe(b));
-    if (HasFailure()) return;
-  }
+  expectRandomBands(20261223, 60);
+  if (HasFailure()) return;
+  std::mt19937 rng(60);
   BandRegisters wide;  // a full row with every disparity
   wide.width = 640;
   wide.height = 12;

@@ -359,20 +359,14 @@ DeviceFault FpgaDriver::runFrame(const cv::Mat& left, const cv::Mat& right, cons
   }
   const int H = left.rows, r = options.window_size / 2;
   // Rows no window fits: invalid, as the CPU leaves them.
-  const cv::Rect edges[2] = {cv::Rect(0, 0, left.cols, r), cv::Rect(0, H - r, left.cols, r)};
   if (compact) {
     disparity->create(H, left.cols, CV_16SC1);
-    for (const cv::Rect rows : edges) (*disparity)(rows).setTo(kInvalidDisparity16);
+    disparity->rowRange(0, r).setTo(kInvalidDisparity16);
+    disparity->rowRange(H - r, H).setTo(kInvalidDisparity16);
   } else {
     evidence->create(H, left.cols);
-    for (const cv::Rect rows : edges) {
-      evidence->disparity(rows).setTo(kInvalidDisparity16);
-      evidence->best_disparity(rows).setTo(kInvalidDisparity16);
-      evidence->best_cost(rows).setTo(kMaxCost);
-      evidence->second_disparity(rows).setTo(kInvalidDisparity16);
-      evidence->second_cost(rows).setTo(kMaxCost);
-      evidence->right_disparity(rows).setTo(kInvalidDisparity16);
-    }
+    evidence->invalidateRows(0, r);
+    evidence->invalidateRows(H - r, H);
   }
   frame_number_ = static_cast<uint16_t>((frame_number_ + 1) & ((1 << (16 - 6)) - 1));
   for (size_t i = 0; i < bands.size(); ++i) {
@@ -472,22 +466,24 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
   // in address order, through the checksum into a row buffer, and convert the row while it is
   // in the cache. On a mismatch the evidence rows are wrong: the frame is not used.
   const size_t row_words = static_cast<size_t>(W) * b.result_words;
-  row_.resize(row_words);
+  if (!compact) row_.resize(row_words);
   Fletcher32 sum;
   std::chrono::steady_clock::duration converting{};  // the conversions' share, by the clock
   bool plausible = true;
   for (int j = 0; j < band.output_rows; ++j) {
-    sum.addCopying(m.sram + b.result_base + result::wordOffset(j, 0, b.result_words, W, 0), row_words,
-                   row_.data());
-    const auto converted = std::chrono::steady_clock::now();
+    const uint16_t* words = m.sram + b.result_base + result::wordOffset(j, 0, b.result_words, W, 0);
     if (compact) {
-      plausible = plausible && checkCompactRow(row_.data(), W, b.window, b.min_disparity, b.range);
-      std::memcpy(disparity->ptr<int16_t>(band.output_first + j), row_.data(), W * sizeof(int16_t));
-    } else {
-      plausible = plausible && checkResultRow(row_.data(), W, b.window, b.min_disparity, b.range, b.prefilter,
-                                              b.prefilter_cap, b.result_words);
-      convertRow(row_.data(), band.output_first + j, W, o, e);
+      // The words are the disparity row itself: read straight into it, then checked there.
+      uint16_t* row = disparity->ptr<uint16_t>(band.output_first + j);
+      sum.addCopying(words, row_words, row);
+      plausible = plausible && checkCompactRow(row, W, b.window, b.min_disparity, b.range);
+      continue;
     }
+    sum.addCopying(words, row_words, row_.data());
+    const auto converted = std::chrono::steady_clock::now();
+    plausible = plausible && checkResultRow(row_.data(), W, b.window, b.min_disparity, b.range, b.prefilter,
+                                            b.prefilter_cap, b.result_words);
+    convertRow(row_.data(), band.output_first + j, W, o, e);
     converting += std::chrono::steady_clock::now() - converted;
   }
   report->convert_ms += std::chrono::duration<double, std::milli>(converting).count();

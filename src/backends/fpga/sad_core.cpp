@@ -22,7 +22,6 @@ class ModelCore : public SadCore {
     r.cycles = static_cast<uint32_t>(runTiming(band).cycles);
     return r;
   }
-  bool compact() const override { return true; }
 
  private:
   uint16_t* sram_;
@@ -52,7 +51,6 @@ class RtlCore : public SadCore {
     core_.busWrite(reg::CONTROL, bits::CONTROL_IRQ_ACK);
     return r;
   }
-  bool compact() const override { return true; }
 
  private:
   VerilatedSadCore core_;

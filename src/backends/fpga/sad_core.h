@@ -33,8 +33,6 @@ class SadCore {
   virtual ~SadCore() = default;
   // Runs the band (the registers the host wrote) on the SRAM to its end.
   virtual CoreRun run(const BandRegisters& band, uint16_t frame_id) = 0;
-  // Whether it has the compact mode (CAPABILITIES.COMPACT).
-  virtual bool compact() const = 0;
 };
 
 // The core of `kind` on `sram` (kSramWords words).

@@ -97,7 +97,8 @@ void SampleVerifier::fillPatch(const cv::Mat& grey, const MatcherOptions& o, int
   const bool sobel = o.prefilter == Prefilter::kSobelX;
   const int cap = o.prefilter_cap;
   const int stride = columns + kCurveLanes;  // the last pass of costCurves() reads up to 15 columns on
-  patch->assign(static_cast<size_t>(window) * stride, 0);
+  // Every column up to `last` is written below; the padding's values reach only costs past D.
+  patch->resize(static_cast<size_t>(window) * stride);
   const int last = first + columns - 1;
   // Columns with both neighbours inside the image: straight from the rows; the image's first
   // and last columns (replicated border) one at a time; columns outside the image 0 (they
