@@ -15,12 +15,16 @@
 #include <thread>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/backends/fpga_backend.h"
 #include "embedded_stereo/hw/fpga_interface.h"
+#include "../src/backends/fpga/fpga_camera.h"
+#include "../src/backends/fpga/fpga_camera_stereo.h"
 #include "../src/backends/fpga/fpga_driver.h"
 #include "../src/backends/fpga/pixel_words.h"
 #include "../src/backends/fpga/sad_core_model.h"
@@ -56,7 +60,8 @@ std::string statusValue(const BackendStatus& s, const std::string& key) {
 // aarch64 fpga_emulator through qemu, as a program under qemu-user cannot start it itself).
 class Emulator {
  public:
-  explicit Emulator(const std::string& name) {
+  // `extra`: more of fpga_emulator's options (its cameras).
+  explicit Emulator(const std::string& name, const std::vector<std::string>& extra = {}) {
     char self[4096];
     const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
     std::string dir = n > 0 ? std::string(self, n) : "";
@@ -68,7 +73,10 @@ class Emulator {
     pid_ = ::fork();
     if (pid_ == 0) {
       std::freopen("/dev/null", "w", stdout);
-      ::execl(path.c_str(), path.c_str(), "--device", device.c_str(), static_cast<char*>(nullptr));
+      std::vector<const char*> args = {path.c_str(), "--device", device.c_str()};
+      for (const std::string& a : extra) args.push_back(a.c_str());
+      args.push_back(nullptr);
+      ::execv(path.c_str(), const_cast<char* const*>(args.data()));
       ::_exit(127);
     }
     for (int i = 0; i < 300 && ::access(("/dev/shm/" + name + ".irq").c_str(), F_OK) != 0; ++i)
@@ -88,46 +96,124 @@ class Emulator {
 
 // One frame of the compact mode on the modern part (hw/registers.yaml's second part: the same
 // RTL with more lanes), its bands run through that configuration under Verilator as the driver
-// would run them; their words checked against the device model's. Frame rates from the RTL's
-// cycles and from the timing model with those lanes, each with the CPU bus.
+// would run them; their words checked against the device model's. The logic cycles from the
+// RTL and from the timing model with those lanes; `frames`: the bands matched where a camera
+// pair lies (planBandsInPlace() below `core_sram_words`), else uploaded.
 struct ModernFrame {
-  double rtl_fps = 0, modelled_fps = 0;
+  uint64_t rtl_cycles = 0, model_cycles = 0, upload_bus_words = 0;
   bool same_words = true;
+  double fps(uint64_t cycles, uint64_t bus_words) const {
+    return 1.0 / (cycles / fpga::timing::kLogicClockHz + bus_words * fpga::timing::kCpuBusWordSeconds);
+  }
 };
 ModernFrame modernPartFrame(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
-                            const ConfidenceOptions& checks) {
+                            const ConfidenceOptions& checks, const fpga::FramePair* frames = nullptr,
+                            uint32_t core_sram_words = fpga::kSramWords) {
   using namespace fpga;
   ModernFrame f;
   std::vector<uint16_t> rtl_sram(kSramWords, 0), model_sram(kSramWords, 0);
   ModernVerilatedSadCore core(rtl_sram.data());
   core.powerUp();
   SadCoreScratch scratch;
-  uint64_t rtl_cycles = 0, model_cycles = 0, bus_words = 0;
   const int W = left.cols;
-  for (const Band& band : planBands(W, left.rows, o.window_size, o.prefilter == Prefilter::kSobelX,
-                                    result::kCompactWords)) {
+  const bool sobel = o.prefilter == Prefilter::kSobelX;
+  const std::vector<Band> bands =
+      frames ? planBandsInPlace(W, left.rows, o.window_size, sobel, result::kCompactWords, core_sram_words)
+             : planBands(W, left.rows, o.window_size, sobel, result::kCompactWords);
+  for (const Band& band : bands) {
     const CompactChecks compact = compactChecksOf(checks);
-    const BandRegisters b = bandRegisters(band, W, o, &compact);
+    const BandRegisters b = bandRegisters(band, W, o, &compact, frames);
     for (int i = 0; i < band.input_rows; ++i) {
       packRow(left.ptr<uint8_t>(band.input_first + i), W, rtl_sram.data() + b.left_base + i * b.stride);
       packRow(right.ptr<uint8_t>(band.input_first + i), W, rtl_sram.data() + b.right_base + i * b.stride);
     }
-    std::copy(rtl_sram.begin(), rtl_sram.begin() + 2 * b.inputWords(), model_sram.begin());
+    model_sram = rtl_sram;
     for (const BandRegisters::RegisterValue& r : b.registerValues()) core.busWrite(r.first, r.second);
     core.busWrite(reg::CONTROL, bits::CONTROL_START);
-    rtl_cycles += core.runWhileBusy(uint64_t(1) << 32);
+    f.rtl_cycles += core.runWhileBusy(uint64_t(1) << 32);
     runSadCore(b, model_sram.data(), &scratch);
     f.same_words = f.same_words && std::equal(rtl_sram.begin() + b.result_base,
                                               rtl_sram.begin() + b.result_base + b.resultWords(),
                                               model_sram.begin() + b.result_base);
-    const RunTiming modelled = runTiming(b, kParts[1].lanes);
-    model_cycles += modelled.cycles;
-    bus_words += modelled.bus_words;
+    const RunTiming modelled = runTiming(b, kParts[1].lanes, frames == nullptr);
+    f.model_cycles += modelled.cycles;
+    f.upload_bus_words += modelled.bus_words;
   }
-  const double bus_s = bus_words * timing::kCpuBusWordSeconds;
-  f.rtl_fps = 1.0 / (rtl_cycles / timing::kLogicClockHz + bus_s);
-  f.modelled_fps = 1.0 / (model_cycles / timing::kLogicClockHz + bus_s);
   return f;
+}
+
+// The grey images of a case as the cameras' files (one pair, looped) in a folder of their own.
+class CameraFiles {
+ public:
+  CameraFiles(const cv::Mat& left, const cv::Mat& right)
+      : dir_("/tmp/embedded_stereo_benchmark_cameras_" + std::to_string(::getpid())) {
+    std::system(("mkdir -p " + dir_).c_str());
+    cv::imwrite(dir_ + "/left.png", left);
+    cv::imwrite(dir_ + "/right.png", right);
+  }
+  ~CameraFiles() { std::system(("rm -rf " + dir_).c_str()); }
+  std::string left() const { return dir_ + "/left.png"; }
+  std::string right() const { return dir_ + "/right.png"; }
+
+ private:
+  std::string dir_;
+};
+
+// The compact mode with the cameras on the FPGA: the case's images as both cameras' frames,
+// each pair matched where it lies (FpgaCameraStereo: nothing uploaded, the images not read),
+// on fpga_emulator over shm (the host's CPU time of next(), medians; the device time from the
+// timing model) and once through the RTL core under Verilator (its cycles); the modern part's
+// cycles for the same bands, with the same bus traffic.
+void printCameraLines(const FpgaCase& c, const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
+                      const ConfidenceOptions& checks, int repeat, double one_ms) {
+  const CameraFiles files(left, right);
+  const std::string name = "embedded_stereo_benchmark_cameras_" + std::to_string(::getpid());
+  Emulator emulator(name, {"--camera-left", files.left(), "--camera-right", files.right(), "--camera-rate", "50"});
+  fpga::CameraStereoSettings settings;
+  settings.device = "shm:" + name;
+  settings.width = c.width;
+  settings.height = c.height;
+  settings.device_timeout = 10;
+  fpga::FpgaCameraStereo stereo;
+  Status s = stereo.open(settings, o, checks);
+  std::vector<double> host;
+  fpga::CameraStereoFrame frame;
+  for (int i = 0; i < repeat + 2 && s.ok(); ++i) {
+    const double t0 = threadCpuMs();
+    s = stereo.next(5.0, false, &frame);
+    if (s.ok() && frame.producer != "fpga (compact, in place)") s = Status::Error("not from the device: " + frame.producer);
+    if (i >= 2) host.push_back(threadCpuMs() - t0);
+  }
+  const fpga::FrameReport device = frame.report;
+  const uint32_t core_sram = stereo.camera().layout().base;
+  stereo.close();
+  fpga::CameraStereoFrame rtl_frame;
+  fpga::FpgaCameraStereo rtl;
+  settings.device = "verilator:camera-left:" + files.left() + ",camera-right:" + files.right();
+  settings.device_timeout = 60;
+  if (s.ok()) s = rtl.open(settings, o, checks);
+  if (s.ok()) s = rtl.next(60.0, false, &rtl_frame);
+  if (s.ok() && rtl_frame.producer != "fpga (compact, in place)") s = Status::Error("the RTL frame: " + rtl_frame.producer);
+  if (!s.ok()) {
+    std::printf("  %-28s | cameras on the FPGA failed: %s\n", c.label, s.message().c_str());
+    return;
+  }
+  const double host_ms = median(host);
+  const double modelled = 1.0 / device.modelledSeconds(), measured = 1.0 / rtl_frame.report.modelledSeconds();
+  std::printf("  %-28s | %9.2f %5.2f ms %5.2f ms | cameras on the FPGA: nothing uploaded; host %.2f ms, %.1f%% of "
+              "cpu 1t (RTL %.2f fps)\n",
+              "  compact, cameras", modelled, device.cycles / fpga::timing::kLogicClockHz * 1e3,
+              device.bus_words * fpga::timing::kCpuBusWordSeconds * 1e3, host_ms, 100.0 * host_ms / one_ms, measured);
+  std::printf("fpga_fps: %dx%d/%d/%dx%d compact cameras modelled=%.2f rtl=%.2f host_ms=%.3f part=xc3s500e\n", c.width,
+              c.height, c.disparity_range, c.window_size, c.window_size, modelled, measured, host_ms);
+  fpga::FramePair frames = fpga::CameraLayout::of(c.width, c.height).pair(0);
+  const ModernFrame modern = modernPartFrame(left, right, o, checks, &frames, core_sram);
+  std::printf("  %-28s | %9.2f fps with %d lanes (RTL %.2f)%s\n", "  compact, cameras, modern", 
+              modern.fps(modern.model_cycles, device.bus_words), fpga::kParts[1].lanes,
+              modern.fps(modern.rtl_cycles, device.bus_words), modern.same_words ? "" : ": RTL WORDS DIFFER FROM THE MODEL");
+  std::printf("fpga_fps: %dx%d/%d/%dx%d compact cameras modelled=%.2f rtl=%.2f host_ms=%.3f part=%s\n", c.width,
+              c.height, c.disparity_range, c.window_size, c.window_size, modern.fps(modern.model_cycles, device.bus_words),
+              modern.fps(modern.rtl_cycles, device.bus_words), host_ms, fpga::kParts[1].name);
 }
 
 }  // namespace
@@ -249,11 +335,14 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
                 statusValue(compact_rtl.status(), "modelled hardware frame rate (Hz)").c_str(), compact_ms);
     // The same frame on the modern part's configuration (the host's work is the same).
     const ModernFrame modern = modernPartFrame(left, right, o, checks);
-    std::printf("  %-28s | %9.2f fps with %d lanes (RTL %.2f)%s\n", "  compact, modern part", modern.modelled_fps,
-                fpga::kParts[1].lanes, modern.rtl_fps, modern.same_words ? "" : ": RTL WORDS DIFFER FROM THE MODEL");
+    const double modern_fps = modern.fps(modern.model_cycles, modern.upload_bus_words),
+                 modern_rtl_fps = modern.fps(modern.rtl_cycles, modern.upload_bus_words);
+    std::printf("  %-28s | %9.2f fps with %d lanes (RTL %.2f)%s\n", "  compact, modern part", modern_fps,
+                fpga::kParts[1].lanes, modern_rtl_fps, modern.same_words ? "" : ": RTL WORDS DIFFER FROM THE MODEL");
     std::printf("fpga_fps: %dx%d/%d/%dx%d compact upload modelled=%.2f rtl=%.2f host_ms=%.3f part=%s\n", c.width,
-                c.height, c.disparity_range, c.window_size, c.window_size, modern.modelled_fps, modern.rtl_fps,
+                c.height, c.disparity_range, c.window_size, c.window_size, modern_fps, modern_rtl_fps,
                 compact_ms, fpga::kParts[1].name);
+    printCameraLines(c, left, right, o, checks, repeat, one_ms);
   }
 }
 

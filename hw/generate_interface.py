@@ -152,8 +152,14 @@ def cpp(spec):
             f"constexpr bool kFormatGrey = {'true' if 'grey' in cam['pixel_formats'] else 'false'};",
             f"constexpr double kPixelClockHz = {cam['pixel_clock_hz']:.1f};",
             f"constexpr uint32_t kSignalTimeoutCycles = {cam['signal_timeout_cycles']};",
-            "// Words of one frame (two pixels a word, rows of (width + 1) / 2 words).",
-            "constexpr uint32_t frameWords(uint32_t width, uint32_t height) { return (width + 1) / 2 * height; }",
+            f"constexpr uint32_t kLineChecksumWords = {cam['line_checksum_words']};",
+            "// Words of one frame's pixels (two pixels a word, rows of (width + 1) / 2 words): its line",
+            "// checksums follow, at lineChecksumOffset() from the frame's first word.",
+            "constexpr uint32_t lineChecksumOffset(uint32_t width, uint32_t height) { return (width + 1) / 2 * height; }",
+            "// Words of one frame: its pixels and its line checksums.",
+            "constexpr uint32_t frameWords(uint32_t width, uint32_t height) {",
+            "  return lineChecksumOffset(width, height) + kLineChecksumWords * height;",
+            "}",
             "// SRAM word address of view `view` (0 left, 1 right) of buffer `buffer`, from CAMERA_BASE.",
             "constexpr uint32_t frameOffset(uint32_t buffer, uint32_t view, uint32_t frame_words) {",
             "  return (2 * buffer + view) * frame_words;",
@@ -272,12 +278,13 @@ def camera_tables(spec):
            f"| camera pixel clock (device model) | {cam['pixel_clock_hz'] / 1e6:g} MHz |",
            f"| no frame start for | {cam['signal_timeout_cycles']} cycles "
            f"({cam['signal_timeout_cycles'] / spec['timing']['logic_clock_hz']:.2f} s): `SIGNAL_LOST` |",
-           "", f"What the frame buffers take of the {words} SRAM words (two pixels a word, both views; "
+           "", f"What the frame buffers take of the {words} SRAM words (two pixels a word and "
+           f"{cam['line_checksum_words']} words of line checksum a line, both views; "
            "`CAMERA_BUFFERS` 1 or 2); the rest is the core's for its bands:", "",
            "| frame | a frame | 1 buffer (a pair) | 2 buffers (double) | left to the core, double | verdict |",
            "| --- | --- | --- | --- | --- | --- |"]
     for width, height in cam["budget_sizes"]:
-        frame = (width + 1) // 2 * height
+        frame = (width + 1) // 2 * height + cam["line_checksum_words"] * height
         single, double = 2 * frame, 4 * frame
         if double <= words:
             verdict, left = "double buffered", f"{words - double} words ({100.0 * (words - double) / words:.1f} %)"

@@ -12,7 +12,7 @@
 device:
   name: embedded_stereo SAD core
   magic: 0x5AD5            # IDENTITY_MAGIC: anything else is not this device
-  version: 2               # IDENTITY_VERSION: the driver accepts exactly this version (2: INPUT_CHECKSUM_*)
+  version: 3               # IDENTITY_VERSION: the driver accepts exactly this version (2: INPUT_CHECKSUM_*; 3: camera line checksums, bands matched in the frame buffers)
   device_id: 12            # the M6 CPU bus device ID the core answers on (0..31)
   register_words: 32768    # the device's 64 KB region of 16-bit words
   sram_words: 524288       # external SRAM, 18-bit words (16 data bits + 2 parity bits)
@@ -144,8 +144,10 @@ registers:
 
   # The camera interfaces (thesis 2.6: both cameras wired to the FPGA, which listens to their
   # PCLK, HSYNC, VSYNC and Y0-Y7): a block of its own beside the core. It writes each pair of
-  # frames into a buffer in SRAM, two pixels a word as the core's input bands, and latches the
-  # cycle counter at each view's first pixel. Present when CAPABILITIES.CAMERA_LEFT and
+  # frames into a buffer in SRAM, two pixels a word as the core's input bands, each frame
+  # followed by its line checksums (camera.line_checksum_words), and latches the cycle counter
+  # at each view's first pixel. The core may match a held pair where it lies: a band's
+  # LEFT_BASE and RIGHT_BASE may point into the frame buffers (its results may not). Present when CAPABILITIES.CAMERA_LEFT and
   # CAMERA_RIGHT are set; a device without it reads 0 there.
   - name: CAMERA_CONTROL
     offset: 0x40
@@ -200,7 +202,7 @@ error_codes:
   - {name: BAD_WINDOW, value: 2, description: "WINDOW not an odd size the core has"}
   - {name: BAD_RANGE, value: 3, description: "RANGE or MIN_DISPARITY out of range"}
   - {name: BAD_PREFILTER, value: 4, description: "PREFILTER or PREFILTER_CAP not supported"}
-  - {name: BAD_MEMORY, value: 5, description: "a buffer leaves the SRAM or buffers overlap (the core's buffers and the camera's frame buffers while CAMERA_BUFFERS > 0 included)"}
+  - {name: BAD_MEMORY, value: 5, description: "a buffer leaves the SRAM or buffers overlap (the core's results and the camera's frame buffers while CAMERA_BUFFERS > 0 included; the core's input bands may lie in a frame buffer)"}
   - {name: BAD_RESULT_WORDS, value: 6, description: "RESULT_WORDS neither 4 nor 6"}
   - {name: NO_CAMERA, value: 7, description: "camera: the device has no camera interfaces"}
   - {name: BAD_CAMERA_FORMAT, value: 8, description: "camera: CAMERA_FORMAT not a format the interfaces have"}
@@ -252,6 +254,11 @@ camera:
   max_buffers: 2            # double buffering: the host reads one pair while the next is written
   pixel_formats: [grey]     # CAMERA_FORMAT 0; Y0-Y7 only are wired (thesis Table 2-5)
   pixel_clock_hz: 18000000  # PCLK of the cameras in 8-bit mode (about 18 MHz, thesis 2.6)
+  # After its (width + 1) / 2 * height pixel words each frame holds a Fletcher-32 (as the
+  # core's checksums) of each of its lines, in line order, as two words (bits 0-15, 16-31),
+  # written as the line goes into SRAM: what the host expects the core's INPUT_CHECKSUM_* of a
+  # band matched in the frame buffer to be, without reading the pixels.
+  line_checksum_words: 2
   signal_timeout_cycles: 67108864  # 2^26 logic cycles (1.34 s) without a frame start: SIGNAL_LOST
   # Frame sizes the documentation's SRAM budget lists (what fits the SRAM, single and double buffered).
-  budget_sizes: [[640, 480], [352, 288], [320, 240], [640, 409]]
+  budget_sizes: [[640, 480], [352, 288], [320, 240], [640, 407]]

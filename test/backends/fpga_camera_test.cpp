@@ -104,8 +104,8 @@ TEST(FpgaCameraDevice, RefusesFrameBuffersBeyondTheSramAndGeometryBeyondItsLimit
   DeviceMemory m = link->memory();
   struct Case { int width, height, buffers; uint32_t base; uint16_t code; };
   const Case cases[] = {
-      {640, 480, 2, 0, error::BAD_MEMORY},                 // 614400 words: double buffering does not fit
-      {640, 480, 1, kSramWords - 307200 + 1, error::BAD_MEMORY},
+      {640, 480, 2, 0, error::BAD_MEMORY},                 // 618240 words: double buffering does not fit
+      {640, 480, 1, kSramWords - 309120 + 1, error::BAD_MEMORY},
       {641, 480, 1, 0, error::BAD_GEOMETRY},
       {640, 481, 1, 0, error::BAD_GEOMETRY},
       {64, 48, 3, 0, error::BAD_GEOMETRY},
@@ -137,17 +137,17 @@ TEST(FpgaCameraDevice, RefusesFrameBuffersBeyondTheSramAndGeometryBeyondItsLimit
   FpgaCamera camera;
   ASSERT_TRUE(camera.open("model", 0.5).ok());
   Status s = camera.configure(640, 480, 2);
-  EXPECT_TRUE(contains(s, "640x480 double buffered need 614400 SRAM words, the SRAM has 524288")) << s.message();
-  EXPECT_TRUE(contains(s, "at most 640x409")) << s.message();
+  EXPECT_TRUE(contains(s, "640x480 double buffered need 618240 SRAM words, the SRAM has 524288")) << s.message();
+  EXPECT_TRUE(contains(s, "at most 640x407")) << s.message();
   s = camera.configure(700, 480);
   EXPECT_TRUE(contains(s, "take 16..640 x 16..480")) << s.message();
   ASSERT_TRUE(camera.configure(640, 480).ok());
   EXPECT_EQ(camera.layout().buffers, 1) << "640x480: single buffered";
-  EXPECT_EQ(camera.layout().base, kSramWords - 2 * 153600u) << "at the top of the SRAM";
+  EXPECT_EQ(camera.layout().base, kSramWords - 2 * 154560u) << "at the top of the SRAM";
   ASSERT_TRUE(camera.configure(352, 288).ok());
   EXPECT_EQ(camera.layout().buffers, 2) << "352x288: double buffered";
-  EXPECT_EQ(camera.layout().base, kSramWords - 4 * 50688u);
-  ASSERT_TRUE(camera.configure(640, 409).ok());
+  EXPECT_EQ(camera.layout().base, kSramWords - 4 * 51264u);
+  ASSERT_TRUE(camera.configure(640, 407).ok());
   EXPECT_EQ(camera.layout().buffers, 2) << "the largest 640-wide frame that double-buffers";
 }
 
@@ -185,7 +185,7 @@ TEST(FpgaCameraDevice, DoubleBuffersAndDropsPairsWhileTheHostHoldsBoth) {
   EXPECT_EQ(m.sram[1000 + 17], pattern.at<uint8_t>(1, 2) | pattern.at<uint8_t>(1, 3) << 8);
 }
 
-TEST(FpgaCameraDevice, TheCoreKeepsOffTheFrameBuffers) {
+TEST(FpgaCameraDevice, TheCoreWritesNoResultsIntoTheFrameBuffers) {
   std::unique_ptr<DeviceLink> link;
   ASSERT_TRUE(openDeviceLink("model", &link).ok());
   DeviceMemory m = link->memory();
@@ -193,13 +193,13 @@ TEST(FpgaCameraDevice, TheCoreKeepsOffTheFrameBuffers) {
   m.write(reg::CAMERA_WIDTH, 640);
   m.write(reg::CAMERA_HEIGHT, 480);
   m.write(reg::CAMERA_BUFFERS, 1);
-  m.write32(reg::CAMERA_BASE_LO, kSramWords - 307200);
-  EXPECT_EQ(coreSramWords(m), kSramWords - 307200);
+  m.write32(reg::CAMERA_BASE_LO, kSramWords - 309120);
+  EXPECT_EQ(coreSramWords(m), kSramWords - 309120);
   const std::vector<Band> bands = planBands(640, 480, 9, true, 6, coreSramWords(m));
   ASSERT_FALSE(bands.empty());
   EXPECT_EQ(bands.size(), 11u) << "640x480 defaults beside a 640x480 frame buffer pair";
   for (const Band& b : bands) {
-    EXPECT_LE(2ull * b.input_rows * 320 + uint64_t(b.output_rows) * 640 * 6, kSramWords - 307200);
+    EXPECT_LE(2ull * b.input_rows * 320 + uint64_t(b.output_rows) * 640 * 6, kSramWords - 309120);
   }
   // A band whose results would land in the frame buffers is refused.
   BandRegisters b;
@@ -213,12 +213,25 @@ TEST(FpgaCameraDevice, TheCoreKeepsOffTheFrameBuffers) {
   b.output_rows = 16;
   b.left_base = 0;
   b.right_base = 1000;
-  b.result_base = kSramWords - 307200 - 100;
+  b.result_base = kSramWords - 309120 - 100;
   b.write(&m);
   m.write(reg::CONTROL, bits::CONTROL_START | bits::CONTROL_IRQ_ENABLE);
   link->notifyControlWrite();
   ASSERT_EQ(link->waitInterrupt(0.01), WaitResult::kInterrupt);
   EXPECT_EQ((m.read(reg::STATUS) & bits::STATUS_ERROR_CODE) >> bits::STATUS_ERROR_CODE_SHIFT, error::BAD_MEMORY);
+  // Its input bands may lie there (a held pair matched where the cameras wrote it).
+  b.left_base = kSramWords - 309120;
+  b.right_base = kSramWords - 309120 + 154560;
+  b.result_base = 0;
+  b.write(&m);
+  m.write(reg::CONTROL, bits::CONTROL_START | bits::CONTROL_IRQ_ENABLE | bits::CONTROL_IRQ_ACK);
+  link->notifyControlWrite();
+  ASSERT_EQ(link->waitInterrupt(0.01), WaitResult::kInterrupt);
+  EXPECT_TRUE(m.read(reg::STATUS) & bits::STATUS_DONE) << "input in the frame buffers runs";
+  b.left_base = 0;
+  b.right_base = 1000;
+  b.result_base = kSramWords - 309120 - 100;
+  b.write(&m);
   m.write(reg::CAMERA_BUFFERS, 0);  // given back: the same band runs
   m.write(reg::CONTROL, bits::CONTROL_START | bits::CONTROL_IRQ_ENABLE | bits::CONTROL_IRQ_ACK);
   link->notifyControlWrite();

@@ -27,21 +27,6 @@ namespace {
 
 using fpga::CompactChecks;
 
-// The CPU's answer: the CPU backend's evidence through the confidence filter with `checks`,
-// as a float disparity (NaN invalid).
-cv::Mat cpuDisparity(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o, const ConfidenceOptions& checks) {
-  CpuBackend cpu;
-  EXPECT_TRUE(cpu.configure(o).ok());
-  MatchingEvidence e;
-  EXPECT_TRUE(cpu.compute(left, right, &e).ok());
-  ConfidenceFilter filter;
-  EXPECT_TRUE(filter.setOptions(checks).ok());
-  cv::Mat disparity, confidence;
-  ConfidenceStatistics stats;
-  EXPECT_TRUE(filter.apply(e, &disparity, &confidence, &stats).ok());
-  return disparity;
-}
-
 // The device's: the compact words as pixels (NaN invalid).
 cv::Mat deviceDisparity(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
                         const ConfidenceOptions& checks, fpga::FrameReport* report = nullptr) {
@@ -63,22 +48,6 @@ cv::Mat deviceDisparity(const cv::Mat& left, const cv::Mat& right, const Matcher
     }
   }
   return out;
-}
-
-// Pixels whose values differ (NaN equals NaN); the first described in `first`.
-int differences(const cv::Mat& a, const cv::Mat& b, std::string* first) {
-  int n = 0;
-  for (int y = 0; y < a.rows; ++y) {
-    for (int x = 0; x < a.cols; ++x) {
-      const float u = a.at<float>(y, x), v = b.at<float>(y, x);
-      if ((std::isnan(u) && std::isnan(v)) || u == v) continue;
-      if (n++ == 0) {
-        *first = "(" + std::to_string(x) + ", " + std::to_string(y) + "): device " + std::to_string(u) + ", cpu " +
-                 std::to_string(v);
-      }
-    }
-  }
-  return n;
 }
 
 std::string describe(const MatcherOptions& o, const ConfidenceOptions& checks, const cv::Size& size) {

@@ -1,6 +1,8 @@
 // What the FPGA tests share: a textured test pair and the plane-by-plane comparison of the
 // FPGA backend's evidence with the CPU backend's (fpga_model_test, fpga_rtl_test); the frames
-// and the status lookup of the fault tests (fpga_faults_test, fpga_untrusted_device_test).
+// and the status lookup of the fault tests (fpga_faults_test, fpga_untrusted_device_test); the
+// CPU's answer to the compact mode and the comparison of disparities (fpga_compact_test,
+// fpga_camera_stereo_test).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,12 +10,15 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 
 #include "../support/evidence_checks.h"
 #include "../support/test_data.h"
+#include "embedded_stereo/backends/cpu_backend.h"
 #include "embedded_stereo/backends/stereo_backend.h"
+#include "embedded_stereo/core/confidence_filter.h"
 #include "embedded_stereo/core/matching_evidence.h"
 
 namespace embedded_stereo {
@@ -48,6 +53,37 @@ inline void makePair(int width, int height, int shift, unsigned seed, cv::Mat* l
       right->at<uint8_t>(y, x) = static_cast<uint8_t>(std::min(255, left->at<uint8_t>(y, xs) + int(rng() % 3)));
     }
   }
+}
+
+// The CPU's answer: the CPU backend's evidence through the confidence filter with `checks`,
+// as a float disparity (NaN invalid).
+inline cv::Mat cpuDisparity(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o, const ConfidenceOptions& checks) {
+  CpuBackend cpu;
+  EXPECT_TRUE(cpu.configure(o).ok());
+  MatchingEvidence e;
+  EXPECT_TRUE(cpu.compute(left, right, &e).ok());
+  ConfidenceFilter filter;
+  EXPECT_TRUE(filter.setOptions(checks).ok());
+  cv::Mat disparity, confidence;
+  ConfidenceStatistics stats;
+  EXPECT_TRUE(filter.apply(e, &disparity, &confidence, &stats).ok());
+  return disparity;
+}
+
+// Pixels whose values differ (NaN equals NaN); the first described in `first`.
+inline int differences(const cv::Mat& a, const cv::Mat& b, std::string* first) {
+  int n = 0;
+  for (int y = 0; y < a.rows; ++y) {
+    for (int x = 0; x < a.cols; ++x) {
+      const float u = a.at<float>(y, x), v = b.at<float>(y, x);
+      if ((std::isnan(u) && std::isnan(v)) || u == v) continue;
+      if (n++ == 0) {
+        *first = "(" + std::to_string(x) + ", " + std::to_string(y) + "): device " + std::to_string(u) + ", cpu " +
+                 std::to_string(v);
+      }
+    }
+  }
+  return n;
 }
 
 // The FPGA backend's evidence against the CPU backend's, plane by plane.

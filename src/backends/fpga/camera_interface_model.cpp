@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "fletcher32.h"
 #include "pixel_words.h"
 
 namespace embedded_stereo {
@@ -135,7 +136,17 @@ void CameraInterfaceModel::endPair(int* interrupts) {
   for (int view = 0; view < 2; ++view) {
     const cv::Mat& image = feed_.frame(view, frame, width_, height_);
     uint16_t* words = memory_.sram + base_ + camera::frameOffset(b, view, frame_words_);
-    for (int y = 0; y < height_; ++y) packRow(image.ptr<uint8_t>(y), width_, words + y * rowWords(width_));
+    uint16_t* sums = words + camera::lineChecksumOffset(width_, height_);
+    for (int y = 0; y < height_; ++y) {
+      uint16_t* line = words + y * rowWords(width_);
+      packRow(image.ptr<uint8_t>(y), width_, line);
+      // The line's checksum, summed as its words go out to the SRAM.
+      Fletcher32 sum;
+      sum.add(line, rowWords(width_));
+      const uint32_t value = sum.value();
+      sums[camera::kLineChecksumWords * y] = static_cast<uint16_t>(value & 0xFFFF);
+      sums[camera::kLineChecksumWords * y + 1] = static_cast<uint16_t>(value >> 16);
+    }
   }
   const uint32_t stamps = b == 0 ? reg::CAMERA_LEFT_STAMP_0_LO : reg::CAMERA_LEFT_STAMP_1_LO;
   memory_.write32(stamps, static_cast<uint32_t>(leftStart(frame)));

@@ -124,11 +124,11 @@ void DeviceEmulator::run(Outcome* outcome) {
   }
   const BandRegisters band = BandRegisters::read(memory_);
   // The camera interfaces own their frame buffers while CAMERA_BUFFERS > 0: the arbiter in
-  // front of the SRAM refuses a band that would touch them before the core starts.
+  // front of the SRAM refuses a band whose results would go into them before the core starts.
+  // Its input bands may lie there: the core reads a pair the host holds where the cameras
+  // wrote it.
   CoreRun result;
-  if (checkBand(band) == error::NONE && (camera_.overlapsFrameBuffers(band.left_base, band.inputWords()) ||
-                                         camera_.overlapsFrameBuffers(band.right_base, band.inputWords()) ||
-                                         camera_.overlapsFrameBuffers(band.result_base, band.resultWords()))) {
+  if (checkBand(band) == error::NONE && camera_.overlapsFrameBuffers(band.result_base, band.resultWords())) {
     result.error = error::BAD_MEMORY;
   } else {
     if (fault == FrameFault::kInput && checkBand(band) == error::NONE) {

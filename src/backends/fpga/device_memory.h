@@ -119,5 +119,19 @@ struct BandRegisters {
   }
 };
 
+// A pair of frames in the SRAM as the camera interfaces wrote them (registers CAMERA_*):
+// view v's pixel words from base[v] (rows of (width + 1) / 2 words), its line checksums after
+// them (camera::lineChecksumOffset()).
+struct FramePair {
+  int width = 0, height = 0;
+  uint32_t base[2] = {0, 0};  // SRAM word addresses of the left and the right frame
+  // The camera interfaces' Fletcher-32 of line y of view v, as the SRAM holds it now.
+  uint32_t lineChecksum(const DeviceMemory& m, int view, int y) const {
+    const uint16_t* sums = m.sram + base[view] + camera::lineChecksumOffset(width, height) +
+                           static_cast<uint32_t>(camera::kLineChecksumWords) * y;
+    return static_cast<uint32_t>(sums[0]) | (static_cast<uint32_t>(sums[1]) << 16);
+  }
+};
+
 }  // namespace fpga
 }  // namespace embedded_stereo

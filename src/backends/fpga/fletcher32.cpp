@@ -81,5 +81,14 @@ void Fletcher32::addRun(const uint16_t* words, size_t count, uint16_t* copy) {
   }
 }
 
+void Fletcher32::addSummed(uint32_t value, size_t count) {
+  // A run's sums are s1 = sum of its words, s2 = sum of its running s1 (mod 65535); after
+  // this one's sums each of its `count` steps also adds this sum1 to sum2.
+  fold();
+  const uint64_t s1 = (value & 0xFFFF) % 65535, s2 = (value >> 16) % 65535;
+  sum2_ = static_cast<uint32_t>((sum2_ + (count % 65535) * static_cast<uint64_t>(sum1_) + s2) % 65535);
+  sum1_ = static_cast<uint32_t>((sum1_ + s1) % 65535);
+}
+
 }  // namespace fpga
 }  // namespace embedded_stereo

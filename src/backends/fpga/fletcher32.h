@@ -1,5 +1,6 @@
 // Fletcher-32 over 16-bit words: the device's RESULT_CHECKSUM, computed by the core over the
-// result words it writes and by the driver over the words it reads back.
+// result words it writes and by the driver over the words it reads back; its INPUT_CHECKSUM_*
+// and the camera interfaces' line checksums over the pixel words they read and write.
 #pragma once
 
 #include <cstddef>
@@ -20,6 +21,10 @@ class Fletcher32 {
   void add(const uint16_t* words, size_t count);
   // add(words, count), copying the words to `copy` as they are read (each read once).
   void addCopying(const uint16_t* words, size_t count, uint16_t* copy);
+  // The same as add() of a run of `count` words whose own Fletcher-32 is `value` (a
+  // checksum of that run from elsewhere: the camera interfaces' line checksums), without the
+  // words.
+  void addSummed(uint32_t value, size_t count);
   uint32_t value() {
     fold();
     return (sum2_ << 16) | sum1_;

@@ -1,10 +1,12 @@
 #include "fpga_camera.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <thread>
 
+#include "fletcher32.h"
 #include "pixel_words.h"
 
 namespace embedded_stereo {
@@ -85,6 +87,7 @@ void FpgaCamera::close() {
   }
   link_.reset();
   layout_ = CameraLayout();
+  held_buffer_ = -1;
 }
 
 Status FpgaCamera::command(uint16_t command_bits) {
@@ -135,20 +138,18 @@ Status FpgaCamera::configure(int width, int height, int buffers) {
   if (buffers < 0 || buffers > camera::kMaxBuffers) {
     return Status::Error("camera frame buffers: 1, 2 or 0 (as many as fit), not " + std::to_string(buffers));
   }
-  const uint32_t frame = camera::frameWords(width, height);
-  if (buffers == 0) buffers = 4ull * frame <= kSramWords ? 2 : 1;
-  if (2ull * buffers * frame > kSramWords) {
-    const uint32_t most_rows = kSramWords / (2u * buffers * rowWords(width));
+  const CameraLayout layout = CameraLayout::of(width, height, buffers);
+  if (layout.buffers == 0) {
+    if (buffers == 0) buffers = 1;
+    const uint32_t most_rows = kSramWords / (2u * buffers * (rowWords(width) + camera::kLineChecksumWords));
     return Status::Error("camera frames of " + size + " " + (buffers == 2 ? "double" : "single") + " buffered need " +
-                         std::to_string(2ull * buffers * frame) + " SRAM words, the SRAM has " +
-                         std::to_string(kSramWords) + (buffers == 2 ? ": use one buffer, or at most " : ": at most ") +
-                         std::to_string(width) + "x" + std::to_string(most_rows));
+                         std::to_string(2ull * buffers * camera::frameWords(width, height)) +
+                         " SRAM words, the SRAM has " + std::to_string(kSramWords) +
+                         (buffers == 2 ? ": use one buffer, or at most " : ": at most ") + std::to_string(width) + "x" +
+                         std::to_string(most_rows));
   }
-  layout_.width = width;
-  layout_.height = height;
-  layout_.buffers = buffers;
-  layout_.frame_words = frame;
-  layout_.base = kSramWords - layout_.words();  // the top of the SRAM: the core's bands start at 0
+  layout_ = layout;
+  buffers = layout.buffers;
   m.write(reg::CAMERA_WIDTH, static_cast<uint16_t>(width));
   m.write(reg::CAMERA_HEIGHT, static_cast<uint16_t>(height));
   m.write(reg::CAMERA_FORMAT, 0);
@@ -158,6 +159,20 @@ Status FpgaCamera::configure(int width, int height, int buffers) {
   return Status::Ok();
 }
 
+CameraLayout CameraLayout::of(int width, int height, int buffers) {
+  CameraLayout l;
+  l.width = width;
+  l.height = height;
+  l.frame_words = camera::frameWords(width, height);
+  l.buffers = buffers == 0 ? (4ull * l.frame_words <= kSramWords ? 2 : 1) : buffers;
+  if (2ull * l.buffers * l.frame_words > kSramWords) {
+    l.buffers = 0;
+    return l;
+  }
+  l.base = kSramWords - l.words();  // the top of the SRAM: the core's bands start at 0
+  return l;
+}
+
 Status FpgaCamera::start() {
   if (!link_) return Status::Error("no camera device open");
   if (layout_.buffers == 0) return Status::Error("configure the camera geometry before start");
@@ -165,6 +180,7 @@ Status FpgaCamera::start() {
   clock_.reset();
   counters_ = CameraCounters();
   last_sequence_ = -1;
+  held_buffer_ = -1;
   dropped_at_start_ = link_->memory().read(reg::CAMERA_PAIRS_DROPPED);
   Status s = command(bits::CAMERA_CONTROL_STOP | bits::CAMERA_CONTROL_RELEASE_0 | bits::CAMERA_CONTROL_RELEASE_1);
   if (s.ok()) s = command(bits::CAMERA_CONTROL_START);
@@ -179,6 +195,7 @@ Status FpgaCamera::start() {
 }
 
 Status FpgaCamera::stop() {
+  held_buffer_ = -1;
   return command(bits::CAMERA_CONTROL_STOP | bits::CAMERA_CONTROL_RELEASE_0 | bits::CAMERA_CONTROL_RELEASE_1);
 }
 
@@ -201,9 +218,13 @@ Status FpgaCamera::latchClock() {
   return Status::Ok();
 }
 
-Status FpgaCamera::readPair(double timeout_s, cv::Mat* left, cv::Mat* right, CameraPair* pair) {
+Status FpgaCamera::holdPair(double timeout_s, CameraPair* pair, FramePair* frames) {
   if (!link_) return Status::Error("no camera device open");
   if (layout_.buffers == 0) return Status::Error("configure and start the cameras before reading pairs");
+  if (holding()) {
+    const Status s = releaseHeld();
+    if (!s.ok()) return s;
+  }
   DeviceMemory m = link_->memory();
   const Status settled = settle();  // the last pair's release taken: its READY bit is clear
   if (!settled.ok()) return settled;
@@ -260,19 +281,61 @@ Status FpgaCamera::readPair(double timeout_s, cv::Mat* left, cv::Mat* right, Cam
                                                                 m.read32(leftStampRegister(buffer)));
   pair->left_stamp_ns = clock_.wallNs(pair->left_cycles);
   pair->right_stamp_ns = clock_.wallNs(pair->right_cycles);
+  held_buffer_ = buffer;
+  *frames = layout_.pair(buffer);
+  return Status::Ok();
+}
+
+Status FpgaCamera::copyHeld(cv::Mat* left, cv::Mat* right) {
+  uint64_t bus_words = 0;
+  return copyHeldRows(0, layout_.height, left, right, &bus_words);
+}
+
+Status FpgaCamera::copyHeldRows(int first, int rows, cv::Mat* left, cv::Mat* right, uint64_t* bus_words) {
+  if (!holding()) return Status::Error("no camera pair held");
+  DeviceMemory m = link_->memory();
+  const FramePair frames = layout_.pair(held_buffer_);
   const int W = layout_.width, H = layout_.height, words = rowWords(W);
+  const int begin = std::max(first, 0), end = std::min(first + rows, H);
   left->create(H, W, CV_8UC1);
   right->create(H, W, CV_8UC1);
-  const uint16_t* l = m.sram + layout_.base + camera::frameOffset(buffer, 0, layout_.frame_words);
-  const uint16_t* r = m.sram + layout_.base + camera::frameOffset(buffer, 1, layout_.frame_words);
-  for (int y = 0; y < H; ++y) {
-    unpackRow(l + y * words, W, left->ptr<uint8_t>(y));
-    unpackRow(r + y * words, W, right->ptr<uint8_t>(y));
+  cv::Mat* images[2] = {left, right};
+  deviceBarrier();
+  for (int v = 0; v < 2; ++v) {
+    const uint16_t* frame = m.sram + frames.base[v];
+    for (int y = begin; y < end; ++y) {
+      Fletcher32 sum;
+      sum.add(frame + y * words, words);
+      if (sum.value() != frames.lineChecksum(m, v, y)) {
+        return Status::Error("the " + std::string(v == 0 ? "left" : "right") + " frame in " + link_->name() +
+                             "'s SRAM no longer holds what the camera wrote (line " + std::to_string(y) +
+                             "'s checksum)");
+      }
+      unpackRow(frame + y * words, W, images[v]->ptr<uint8_t>(y));
+    }
   }
-  deviceBarrier();  // the copies before the buffer is given back
+  *bus_words += 2ull * std::max(end - begin, 0) * (words + camera::kLineChecksumWords);
+  return Status::Ok();
+}
+
+Status FpgaCamera::releaseHeld() {
+  if (!holding()) return Status::Ok();
+  DeviceMemory m = link_->memory();
+  deviceBarrier();  // the reads before the buffer is given back
+  const int buffer = held_buffer_;
+  held_buffer_ = -1;
   ++counters_.pairs;
   counters_.dropped_device = static_cast<uint16_t>(m.read(reg::CAMERA_PAIRS_DROPPED) - dropped_at_start_);
   return command(releaseBit(buffer));
+}
+
+Status FpgaCamera::readPair(double timeout_s, cv::Mat* left, cv::Mat* right, CameraPair* pair) {
+  FramePair frames;
+  Status s = holdPair(timeout_s, pair, &frames);
+  if (!s.ok()) return s;
+  s = copyHeld(left, right);
+  const Status released = releaseHeld();
+  return s.ok() ? released : s;
 }
 
 }  // namespace fpga

@@ -37,6 +37,17 @@ struct CameraLayout {
   int width = 0, height = 0, buffers = 0;
   uint32_t base = 0, frame_words = 0;  // SRAM word address of buffer 0's left frame; words a frame
   uint32_t words() const { return 2u * buffers * frame_words; }
+  // Where buffer `b`'s pair lies.
+  FramePair pair(int b) const {
+    FramePair p;
+    p.width = width;
+    p.height = height;
+    for (int v = 0; v < 2; ++v) p.base[v] = base + camera::frameOffset(b, v, frame_words);
+    return p;
+  }
+  // The frame buffers of width x height pairs with `buffers` pairs (1, 2, or 0: two when they
+  // fit the SRAM, else one) at the top of the SRAM; buffers 0 in the result when they do not fit.
+  static CameraLayout of(int width, int height, int buffers = 0);
 };
 
 class FpgaCamera {
@@ -67,6 +78,24 @@ class FpgaCamera {
   // its buffer. An error when nothing came in time, capture failed on the device (the error
   // code named), or the device went away.
   Status readPair(double timeout_s, cv::Mat* left, cv::Mat* right, CameraPair* pair);
+
+  // The pair in place: holdPair() waits as readPair() does for the newest pair but leaves it in
+  // its frame buffer, held (the cameras write only the other buffer meanwhile), and says where
+  // it lies, for the core to match there; copyHeld() copies it out as readPair() does, each
+  // line checked against the camera interfaces' line checksum (an error naming the first line
+  // the SRAM no longer holds as written); releaseHeld() gives the buffer back. holdPair()
+  // releases a pair still held.
+  Status holdPair(double timeout_s, CameraPair* pair, FramePair* frames);
+  Status copyHeld(cv::Mat* left, cv::Mat* right);
+  // Rows [first, first + rows) of both held frames (clamped to the frame) into the same rows
+  // of `left` and `right` (made width x height if they are not), checked as copyHeld() does;
+  // the 16-bit CPU bus words it took in `bus_words`.
+  Status copyHeldRows(int first, int rows, cv::Mat* left, cv::Mat* right, uint64_t* bus_words);
+  Status releaseHeld();
+  bool holding() const { return held_buffer_ >= 0; }
+
+  // The link, to share with the matching driver (FpgaDriver::open(link)): one device.
+  std::shared_ptr<DeviceLink> link() const { return link_; }
   const CameraCounters& counters() const { return counters_; }
   const DeviceClock& clock() const { return clock_; }
 
@@ -77,8 +106,9 @@ class FpgaCamera {
   Status settle();
   Status latchClock();
 
-  std::unique_ptr<DeviceLink> link_;
+  std::shared_ptr<DeviceLink> link_;
   double timeout_s_ = 1.0;
+  int held_buffer_ = -1;
   CameraLayout layout_;
   DeviceClock clock_;
   CameraCounters counters_;

@@ -209,7 +209,8 @@ void setCompactRegisters(const CompactChecks& c, Subpixel subpixel, int window_s
   }
 }
 
-BandRegisters bandRegisters(const Band& band, int width, const MatcherOptions& o, const CompactChecks* compact) {
+BandRegisters bandRegisters(const Band& band, int width, const MatcherOptions& o, const CompactChecks* compact,
+                            const FramePair* frames) {
   BandRegisters b;
   b.width = width;
   b.height = band.input_rows;
@@ -223,6 +224,12 @@ BandRegisters bandRegisters(const Band& band, int width, const MatcherOptions& o
   b.output_rows = band.output_rows;
   b.result_words = compact ? result::kCompactWords : resultWordsFor(o);
   if (compact) setCompactRegisters(*compact, o.subpixel, o.window_size, &b);
+  if (frames) {
+    b.left_base = frames->base[0] + static_cast<uint32_t>(band.input_first) * b.stride;
+    b.right_base = frames->base[1] + static_cast<uint32_t>(band.input_first) * b.stride;
+    b.result_base = 0;
+    return b;
+  }
   b.left_base = 0;
   b.right_base = b.inputWords();
   b.result_base = 2 * b.inputWords();
@@ -255,13 +262,16 @@ uint32_t coreSramWords(const DeviceMemory& m) {
   return std::min(kSramWords, m.read32(reg::CAMERA_BASE_LO));
 }
 
-std::vector<Band> planBands(int width, int height, int window, bool prefilter, int result_words, uint32_t sram_words) {
+namespace {
+
+// Bands of at most as many output rows as fit `sram_words`, given the words an output row and
+// a band beside them take.
+std::vector<Band> planRows(int width, int height, int window, bool prefilter, int64_t per_output_row,
+                           int64_t per_band, uint32_t sram_words) {
   const int r = window / 2, context = r + (prefilter ? 1 : 0);
   const int first = r, rows = height - 2 * r;  // output rows r .. height-1-r
   if (rows < 1 || width < 1) return {};
-  const int64_t stride = (width + 1) / 2;
-  const int64_t per_output_row = 2 * stride + static_cast<int64_t>(width) * result_words;
-  const int64_t most = (static_cast<int64_t>(sram_words) - 2 * stride * 2 * context) / per_output_row;
+  const int64_t most = (static_cast<int64_t>(sram_words) - per_band) / per_output_row;
   if (most < 1) return {};
   const int count = static_cast<int>((rows + most - 1) / most);
   const int size = (rows + count - 1) / count;
@@ -277,11 +287,31 @@ std::vector<Band> planBands(int width, int height, int window, bool prefilter, i
   return bands;
 }
 
+}  // namespace
+
+std::vector<Band> planBands(int width, int height, int window, bool prefilter, int result_words, uint32_t sram_words) {
+  // Both input bands and the results: the inputs' context rows above and below once a band.
+  const int64_t stride = (width + 1) / 2, context = window / 2 + (prefilter ? 1 : 0);
+  return planRows(width, height, window, prefilter, 2 * stride + static_cast<int64_t>(width) * result_words,
+                  2 * stride * 2 * context, sram_words);
+}
+
+std::vector<Band> planBandsInPlace(int width, int height, int window, bool prefilter, int result_words,
+                                   uint32_t sram_words) {
+  return planRows(width, height, window, prefilter, static_cast<int64_t>(width) * result_words, 0, sram_words);
+}
+
 Status FpgaDriver::open(const std::string& device, double timeout_s) {
   link_.reset();
   std::unique_ptr<DeviceLink> link;
-  Status s = openDeviceLink(device, &link);
+  const Status s = openDeviceLink(device, &link);
   if (!s.ok()) return s;
+  return open(std::shared_ptr<DeviceLink>(std::move(link)), timeout_s);
+}
+
+Status FpgaDriver::open(std::shared_ptr<DeviceLink> link, double timeout_s) {
+  link_.reset();
+  const std::string device = link->name();
   DeviceMemory m = link->memory();
   deviceBarrier();
   const uint16_t magic = m.read(reg::IDENTITY_MAGIC), version = m.read(reg::IDENTITY_VERSION);
@@ -325,18 +355,32 @@ bool FpgaDriver::reset(double timeout_s) {
 DeviceFault FpgaDriver::match(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
                               double timeout_s, MatchingEvidence* evidence, std::string* reason,
                               FrameReport* report) {
-  return runFrame(left, right, options, nullptr, timeout_s, evidence, nullptr, reason, report);
+  Input input;
+  input.left = &left;
+  input.right = &right;
+  return runFrame(input, options, nullptr, timeout_s, evidence, nullptr, reason, report);
 }
 
 DeviceFault FpgaDriver::matchCompact(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
                                      const CompactChecks& checks, double timeout_s, cv::Mat* disparity,
                                      std::string* reason, FrameReport* report) {
-  return runFrame(left, right, options, &checks, timeout_s, nullptr, disparity, reason, report);
+  Input input;
+  input.left = &left;
+  input.right = &right;
+  return runFrame(input, options, &checks, timeout_s, nullptr, disparity, reason, report);
 }
 
-DeviceFault FpgaDriver::runFrame(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
-                                 const CompactChecks* compact, double timeout_s, MatchingEvidence* evidence,
-                                 cv::Mat* disparity, std::string* reason, FrameReport* report) {
+DeviceFault FpgaDriver::matchCompactInPlace(const FramePair& frames, const MatcherOptions& options,
+                                            const CompactChecks& checks, double timeout_s, cv::Mat* disparity,
+                                            std::string* reason, FrameReport* report) {
+  Input input;
+  input.frames = &frames;
+  return runFrame(input, options, &checks, timeout_s, nullptr, disparity, reason, report);
+}
+
+DeviceFault FpgaDriver::runFrame(const Input& input, const MatcherOptions& options, const CompactChecks* compact,
+                                 double timeout_s, MatchingEvidence* evidence, cv::Mat* disparity,
+                                 std::string* reason, FrameReport* report) {
   *report = FrameReport();
   if (!link_) {
     *reason = "no device open";
@@ -347,48 +391,63 @@ DeviceFault FpgaDriver::runFrame(const cv::Mat& left, const cv::Mat& right, cons
     return DeviceFault::kDeviceError;
   }
   const uint32_t sram_words = coreSramWords(link_->memory());
+  const int W = input.width(), H = input.height();
+  const bool sobel = options.prefilter == Prefilter::kSobelX;
+  if (input.frames && (W > limits::kMaxWidth || !compact)) {
+    *reason = input.frames->width > limits::kMaxWidth ? "the camera frames are wider than the core's rows"
+                                                      : "pairs in place are matched in the compact mode only";
+    return DeviceFault::kDeviceError;
+  }
   const std::vector<Band> bands =
-      compact ? planBands(left.cols, left.rows, options.window_size, options.prefilter == Prefilter::kSobelX,
-                          result::kCompactWords, sram_words)
-              : planBands(left.cols, left.rows, options, sram_words);
+      input.frames ? planBandsInPlace(W, H, options.window_size, sobel, result::kCompactWords, sram_words)
+      : compact    ? planBands(W, H, options.window_size, sobel, result::kCompactWords, sram_words)
+                   : planBands(W, H, options, sram_words);
   if (bands.empty() || bands.size() > static_cast<size_t>(kMaxBands)) {
     *reason = "the " + std::to_string(sram_words) + " SRAM words below the camera frame buffers hold " +
               (bands.empty() ? std::string("no band") : "more than " + std::to_string(kMaxBands) + " bands") +
               " of this frame";
     return DeviceFault::kDeviceError;
   }
-  const int H = left.rows, r = options.window_size / 2;
+  const int r = options.window_size / 2;
   // Rows no window fits: invalid, as the CPU leaves them.
   if (compact) {
-    disparity->create(H, left.cols, CV_16SC1);
+    disparity->create(H, W, CV_16SC1);
     disparity->rowRange(0, r).setTo(kInvalidDisparity16);
     disparity->rowRange(H - r, H).setTo(kInvalidDisparity16);
   } else {
-    evidence->create(H, left.cols);
+    evidence->create(H, W);
     evidence->invalidateRows(0, r);
     evidence->invalidateRows(H - r, H);
   }
+  if (input.frames) {
+    // The camera interfaces' line checksums of both frames, read once (the pixels are not).
+    const double started = threadCpuMs();
+    const DeviceMemory m = link_->memory();
+    deviceBarrier();
+    for (int v = 0; v < 2; ++v) {
+      line_sums_[v].resize(H);
+      for (int y = 0; y < H; ++y) line_sums_[v][y] = input.frames->lineChecksum(m, v, y);
+    }
+    report->bus_words += 2ull * H * camera::kLineChecksumWords;
+    report->drive_cpu_ms += threadCpuMs() - started;
+  }
   frame_number_ = static_cast<uint16_t>((frame_number_ + 1) & ((1 << (16 - 6)) - 1));
   for (size_t i = 0; i < bands.size(); ++i) {
-    const DeviceFault fault = runBand(bands[i], static_cast<int>(i), left, right, options, compact, timeout_s,
-                                      evidence, disparity, reason, report);
+    const DeviceFault fault = runBand(bands[i], static_cast<int>(i), input, options, compact, timeout_s, evidence,
+                                      disparity, reason, report);
     if (fault != DeviceFault::kNone) return fault;
   }
   report->bands = static_cast<int>(bands.size());
   return DeviceFault::kNone;
 }
 
-DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left, const cv::Mat& right,
-                                const MatcherOptions& o, const CompactChecks* compact, double timeout_s,
-                                MatchingEvidence* e, cv::Mat* disparity, std::string* reason, FrameReport* report) {
-  const double started = threadCpuMs();
-  DeviceMemory m = link_->memory();
-  const int W = left.cols;
-  const BandRegisters b = bandRegisters(band, W, o, compact);
-  // Upload (the device is idle: the SRAM is ours), each row packed here and copied through the
+void FpgaDriver::upload(const Band& band, const BandRegisters& b, const Input& input, uint32_t sums[2]) {
+  // The device is idle: the SRAM is ours. Each row is packed here and copied through the
   // checksums the device's sweeps will give (INPUT_CHECKSUM_*): in sweep order, the rows the
   // sweeps read twice at the band's edges summed twice.
-  const cv::Mat* images[2] = {&left, &right};
+  DeviceMemory m = link_->memory();
+  const int W = b.width;
+  const cv::Mat* images[2] = {input.left, input.right};
   const uint32_t bases[2] = {b.left_base, b.right_base};
   Fletcher32 input_sums[2];
   for (int v = 0; v < 2; ++v) packed_[v].resize(b.stride);
@@ -403,6 +462,31 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
       input_sums[v].addCopying(packed_[v].data(), rowWords(W), m.sram + bases[v] + i * b.stride);
     }
     packed = i;
+  }
+  for (int v = 0; v < 2; ++v) sums[v] = input_sums[v].value();
+}
+
+void FpgaDriver::expectedInPlace(const Band& band, const BandRegisters& b, uint32_t sums[2]) const {
+  // The same sweep order as upload(), each row's sum the camera interfaces' checksum of it.
+  for (int v = 0; v < 2; ++v) {
+    Fletcher32 sum;
+    for (int k = 0; k < b.sweeps(); ++k) sum.addSummed(line_sums_[v][band.input_first + b.sweepRow(k)], rowWords(b.width));
+    sums[v] = sum.value();
+  }
+}
+
+DeviceFault FpgaDriver::runBand(const Band& band, int index, const Input& input, const MatcherOptions& o,
+                                const CompactChecks* compact, double timeout_s, MatchingEvidence* e,
+                                cv::Mat* disparity, std::string* reason, FrameReport* report) {
+  const double started = threadCpuMs();
+  DeviceMemory m = link_->memory();
+  const int W = input.width();
+  const BandRegisters b = bandRegisters(band, W, o, compact, input.frames);
+  uint32_t expected_sums[2];
+  if (input.frames) {
+    expectedInPlace(band, b, expected_sums);
+  } else {
+    upload(band, b, input, expected_sums);
   }
   if (stale_interrupts_) link_->drainInterrupts();  // left by a run that outlived its timeout
   stale_interrupts_ = true;  // until this run ends as it should
@@ -442,11 +526,11 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
               std::to_string(frame_id);
     return DeviceFault::kFrameId;
   }
-  if (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != input_sums[0].value() ||
-      m.read32(reg::INPUT_CHECKSUM_RIGHT_LO) != input_sums[1].value()) {
-    *reason = "band " + std::to_string(index) + " was matched from input other than the host uploaded (" +
-              (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != input_sums[0].value() ? "left" : "right") +
-              " input checksum)";
+  if (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != expected_sums[0] ||
+      m.read32(reg::INPUT_CHECKSUM_RIGHT_LO) != expected_sums[1]) {
+    *reason = "band " + std::to_string(index) + " was matched from input other than " +
+              (input.frames ? "the cameras wrote" : "the host uploaded") + " (" +
+              (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != expected_sums[0] ? "left" : "right") + " input checksum)";
     return DeviceFault::kInputChecksum;
   }
   // CYCLES as the timing model gives them (the RTL is within 2 % of it): anything far off is
@@ -459,7 +543,7 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const cv::Mat& left
     return DeviceFault::kImplausible;
   }
   report->cycles += cycles;
-  report->bus_words += 2 * static_cast<uint64_t>(b.inputWords()) + b.resultWords() + kRegisterAccessesPerRun;
+  report->bus_words += runTiming(b, limits::kParallelDisparities, input.frames == nullptr).bus_words;
   const double reading = threadCpuMs();
   report->drive_cpu_ms += reading - started;
   // Read back (the device is idle again: the SRAM is ours) a row at a time, each word once and

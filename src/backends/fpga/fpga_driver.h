@@ -41,6 +41,10 @@ int resultWordsFor(const MatcherOptions& options);
 bool checkCompactRow(const uint16_t* words, int width, int window, int min_disparity, int range);
 // The bands of a frame matched with `options`.
 std::vector<Band> planBands(int width, int height, const MatcherOptions& options, uint32_t sram_words = kSramWords);
+// The same for a frame matched where it lies (a camera pair in the frame buffers): only the
+// results take the core's `sram_words`.
+std::vector<Band> planBandsInPlace(int width, int height, int window, bool prefilter, int result_words,
+                                   uint32_t sram_words);
 // The SRAM words [0, n) the core may use now: below the camera interfaces' frame buffers
 // while they have any (CAMERA_BUFFERS > 0), else all of it.
 uint32_t coreSramWords(const DeviceMemory& memory);
@@ -83,8 +87,10 @@ void setCompactRegisters(const CompactChecks& checks, Subpixel subpixel, int win
 
 // The registers of `band` of a frame `width` pixels wide matched with `options`: the left
 // input at SRAM word 0, the right one after it, the results after both; the compact mode's
-// with `compact` (null: the evidence mode).
-BandRegisters bandRegisters(const Band& band, int width, const MatcherOptions& options, const CompactChecks* compact);
+// with `compact` (null: the evidence mode). With `frames`, the inputs are the band's rows of
+// that pair where it lies and the results at word 0.
+BandRegisters bandRegisters(const Band& band, int width, const MatcherOptions& options, const CompactChecks* compact,
+                            const FramePair* frames = nullptr);
 
 // What went wrong with the device during a frame.
 enum class DeviceFault {
@@ -122,6 +128,8 @@ class FpgaDriver {
   // Opens the device named by `device` (device_link.h) and probes it: identity, version and
   // limits as this driver was built for, and a RESET it acknowledges within `timeout_s`.
   Status open(const std::string& device, double timeout_s);
+  // The same on a link already open (a camera driver's: one device for both).
+  Status open(std::shared_ptr<DeviceLink> link, double timeout_s);
   void close() { link_.reset(); }
   bool isOpen() const { return link_ != nullptr; }
   std::string deviceName() const { return link_ ? link_->name() : ""; }
@@ -143,24 +151,44 @@ class FpgaDriver {
   DeviceFault matchCompact(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
                            const CompactChecks& checks, double timeout_s, cv::Mat* disparity, std::string* reason,
                            FrameReport* report);
+  // The compact mode on a pair where the camera interfaces wrote it (held by the camera
+  // driver on the same device: FpgaCamera::holdPair()): nothing uploaded; each band's input
+  // checksums must be what the camera interfaces' line checksums give for the rows its sweeps
+  // read (kInputChecksum otherwise: the SRAM no longer holds what the cameras wrote). The
+  // report's bus words: the line checksums, the registers and the results.
+  DeviceFault matchCompactInPlace(const FramePair& frames, const MatcherOptions& options, const CompactChecks& checks,
+                                  double timeout_s, cv::Mat* disparity, std::string* reason, FrameReport* report);
   // Whether the open device has the compact mode.
   bool hasCompactMode() const { return compact_; }
 
  private:
+  // What a frame is matched from: host images to upload, or a pair in the frame buffers.
+  struct Input {
+    const cv::Mat* left = nullptr;
+    const cv::Mat* right = nullptr;
+    const FramePair* frames = nullptr;
+    int width() const { return frames ? frames->width : left->cols; }
+    int height() const { return frames ? frames->height : left->rows; }
+  };
   // The frame's bands, each through runBand(); `compact` null: the evidence mode.
-  DeviceFault runFrame(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
-                       const CompactChecks* compact, double timeout_s, MatchingEvidence* evidence,
-                       cv::Mat* disparity, std::string* reason, FrameReport* report);
-  DeviceFault runBand(const Band& band, int index, const cv::Mat& left, const cv::Mat& right,
-                      const MatcherOptions& options, const CompactChecks* compact, double timeout_s,
-                      MatchingEvidence* evidence, cv::Mat* disparity, std::string* reason, FrameReport* report);
+  DeviceFault runFrame(const Input& input, const MatcherOptions& options, const CompactChecks* compact,
+                       double timeout_s, MatchingEvidence* evidence, cv::Mat* disparity, std::string* reason,
+                       FrameReport* report);
+  DeviceFault runBand(const Band& band, int index, const Input& input, const MatcherOptions& options,
+                      const CompactChecks* compact, double timeout_s, MatchingEvidence* evidence, cv::Mat* disparity,
+                      std::string* reason, FrameReport* report);
+  // Uploads the band's rows of `input`'s images, summed as the sweeps will sum them.
+  void upload(const Band& band, const BandRegisters& b, const Input& input, uint32_t sums[2]);
+  // What the sweeps of a band of `frames` will sum, from the line checksums (line_sums_).
+  void expectedInPlace(const Band& band, const BandRegisters& b, uint32_t sums[2]) const;
 
-  std::unique_ptr<DeviceLink> link_;
+  std::shared_ptr<DeviceLink> link_;
   uint16_t frame_number_ = 0;
   bool stale_interrupts_ = true;  // an interrupt may be pending from an earlier run
   bool compact_ = false;          // CAPABILITIES.COMPACT of the open device
   std::vector<uint16_t> row_;  // a result row's words, read back
   std::vector<uint16_t> packed_[2];  // an input row of each image, packed for the upload
+  std::vector<uint32_t> line_sums_[2];  // the line checksums of a pair matched in place
 };
 
 }  // namespace fpga

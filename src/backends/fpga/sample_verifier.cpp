@@ -1,6 +1,7 @@
 #include "sample_verifier.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 
 #include "embedded_stereo/core/confidence/confidence_checks.h"
@@ -69,13 +70,16 @@ int filteredAt(const cv::Mat& grey, const MatcherOptions& o, int x, int y) {
 // `seed` by a tiny deterministic generator (xorshift32).
 class SamplePositions {
  public:
-  SamplePositions(uint32_t seed, int width, int height, int r)
-      : state_(seed * 2654435761u + 0x9E3779B9u), width_(width), height_(height), r_(r) {
+  // Rows [first_row, end_row) only (clamped to those whose window lies inside the image).
+  SamplePositions(uint32_t seed, int width, int height, int r, int first_row = 0, int end_row = INT32_MAX)
+      : state_(seed * 2654435761u + 0x9E3779B9u), width_(width), r_(r),
+        first_row_(std::max(first_row, r)), rows_(std::min(end_row, height - r) - first_row_) {
     if (state_ == 0) state_ = 1;
   }
+  bool empty() const { return rows_ < 1; }
   void next(int* x, int* y) {
     *x = r_ + static_cast<int>(random() % static_cast<uint32_t>(width_ - 2 * r_));
-    *y = r_ + static_cast<int>(random() % static_cast<uint32_t>(height_ - 2 * r_));
+    *y = first_row_ + static_cast<int>(random() % static_cast<uint32_t>(rows_));
   }
 
  private:
@@ -86,7 +90,7 @@ class SamplePositions {
     return state_;
   }
   uint32_t state_;
-  int width_, height_, r_;
+  int width_, r_, first_row_, rows_;
 };
 
 }  // namespace
@@ -206,11 +210,14 @@ int SampleVerifier::verify(const cv::Mat& left, const cv::Mat& right, const Matc
 
 int SampleVerifier::verifyCompact(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
                                   const CompactChecks& checks, const cv::Mat& disparity, uint32_t seed, int pixels,
-                                  std::string* reason) {
+                                  std::string* reason, const cv::Range& rows) {
   if (pixels <= 0 || left.cols < o.window_size || left.rows < o.window_size) return 0;
   const CostThresholds thresholds = costThresholds(checks.cost_low, checks.cost_high, o.window_size);
   const int64_t factor = kUniquenessRatioOne + uniquenessRatioSteps(checks.uniqueness_ratio);
-  SamplePositions positions(seed, left.cols, left.rows, o.window_size / 2);
+  const bool all = rows == cv::Range::all();
+  SamplePositions positions(seed, left.cols, left.rows, o.window_size / 2, all ? 0 : rows.start,
+                            all ? left.rows : rows.end);
+  if (positions.empty()) return 0;
   int wrong = 0;
   for (int n = 0, x, y; n < pixels; ++n) {
     positions.next(&x, &y);

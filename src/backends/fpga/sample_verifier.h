@@ -36,10 +36,12 @@ class SampleVerifier {
 
   // The same for the compact mode: the disparity after `checks` (CV_16SC1, the device's words)
   // against the pixel recomputed and checked here (the left-right check from the right view
-  // recomputed at x - d).
+  // recomputed at x - d). `rows`: the pixels drawn from those rows only (a block of a pair
+  // matched in place, whose images the host holds only around them: the window's rows and
+  // the prefilter's row above and below).
   int verifyCompact(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& options,
                     const CompactChecks& checks, const cv::Mat& disparity, uint32_t seed, int pixels,
-                    std::string* reason);
+                    std::string* reason, const cv::Range& rows = cv::Range::all());
 
  private:
   // A pixel recomputed: its evidence as the planes hold it.

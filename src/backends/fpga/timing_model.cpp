@@ -20,7 +20,7 @@ int passTail(int lanes) {
 
 }  // namespace
 
-RunTiming runTiming(const BandRegisters& b, int lanes) {
+RunTiming runTiming(const BandRegisters& b, int lanes, bool uploaded) {
   const uint64_t width = b.width;
   const uint64_t sweeps = static_cast<uint64_t>(b.window) + 1 + b.output_rows;
   const uint64_t passes = (b.range + lanes - 1) / lanes;
@@ -38,7 +38,7 @@ RunTiming runTiming(const BandRegisters& b, int lanes) {
   RunTiming t;
   t.cycles = timing::kStartCycles + sweeps * (width + timing::kSweepOverheadCycles) +
              static_cast<uint64_t>(b.output_rows) * (passes * (width + pass_overhead) + write_cycles);
-  t.bus_words = 2 * static_cast<uint64_t>(b.inputWords()) + b.resultWords() + kRegisterAccessesPerRun;
+  t.bus_words = (uploaded ? 2 * static_cast<uint64_t>(b.inputWords()) : 0) + b.resultWords() + kRegisterAccessesPerRun;
   return t;
 }
 

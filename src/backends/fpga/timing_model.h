@@ -26,8 +26,9 @@ inline double sramEfficiency(int batch) { return 2.0 * batch / (2.0 * batch + 1.
 constexpr int kRegisterAccessesPerRun = 30;
 
 // `lanes`: the part's SAD lanes (kParts: the device's, limits::kParallelDisparities, or the
-// modern part's).
-RunTiming runTiming(const BandRegisters& band, int lanes = limits::kParallelDisparities);
+// modern part's). `uploaded`: both input bands went up over the bus (false: a camera pair
+// matched where it lies, only the results and the registers cross it).
+RunTiming runTiming(const BandRegisters& band, int lanes = limits::kParallelDisparities, bool uploaded = true);
 
 }  // namespace fpga
 }  // namespace embedded_stereo
