@@ -7,6 +7,15 @@
       (camera_info_manager, left|right/set_camera_info), both views with the pair's stamp.
     </description>
   </class>
+  <class name="embedded_stereo/fpga_stereo" type="embedded_stereo::FpgaStereoNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      The FPGA's cameras matched on the device where they lie (compact mode, nothing uploaded):
+      disparity (checked on the device), left|right/camera_info, and left|right/image_rect,
+      left/image_rect_color only while subscribed. Stands for capture, rectify, disparity and
+      confidence_filter when the cameras are wired to the FPGA.
+    </description>
+  </class>
   <class name="embedded_stereo/rectify" type="embedded_stereo::RectifyNodelet"
          base_class_type="nodelet::Nodelet">
     <description>

@@ -88,6 +88,7 @@ Status FpgaCameraStereo::next(double timeout_s, bool with_images, CameraStereoFr
     }
     f->report.bus_words += 2ull * settings_.height * (rowWords(settings_.width) + camera::kLineChecksumWords);
     images_read = s.ok();
+    if (images_read) ++counters_.images_read;
   }
   if (fault == DeviceFault::kNone) {
     const double started = threadCpuMs();
@@ -101,6 +102,7 @@ Status FpgaCameraStereo::next(double timeout_s, bool with_images, CameraStereoFr
   }
   if (fault == DeviceFault::kNone) {
     ++counters_.pairs_device;
+    last_device_seconds_ = f->report.modelledSeconds();
     toFloatDisparity(words_, &f->disparity);
     f->producer = "fpga (compact, in place)";
     return camera_.releaseHeld();
@@ -112,8 +114,12 @@ Status FpgaCameraStereo::next(double timeout_s, bool with_images, CameraStereoFr
   if (fault != DeviceFault::kGone) driver_.reset(settings_.device_timeout);
   s = camera_.copyHeld(&f->left, &f->right);
   const Status released = camera_.releaseHeld();
-  if (!s.ok()) return Status::Error("pair " + std::to_string(f->pair.sequence) + " lost (" + why + "): " + s.message());
+  if (!s.ok()) {
+    ++counters_.pairs_lost;
+    return Status::Error("pair " + std::to_string(f->pair.sequence) + " lost (" + why + "): " + s.message());
+  }
   if (!released.ok()) return released;
+  ++counters_.images_read;
   ConfidenceStatistics statistics;
   s = fallback_.compute(f->left, f->right, &fallback_evidence_);
   if (s.ok()) s = filter_.apply(fallback_evidence_, &f->disparity, &confidence_, &statistics);

@@ -49,6 +49,8 @@ struct CameraStereoFrame {
 
 struct CameraStereoCounters {
   long pairs_device = 0, pairs_fallback = 0;
+  long pairs_lost = 0;  // the device failed and the frame buffer no longer held what the cameras wrote
+  long images_read = 0;  // pairs whose images were read out (asked for, or for the fallback)
   long faults[kDeviceFaultKinds] = {};  // by DeviceFault
 };
 
@@ -67,6 +69,9 @@ class FpgaCameraStereo {
   Status next(double timeout_s, bool with_images, CameraStereoFrame* frame);
 
   const CameraStereoCounters& counters() const { return counters_; }
+  // The frame rate the M6 would reach for the last pair from the device (its cycles and bus
+  // words, docs/fpga_interface.md), 0 before one.
+  double modelledFrameRate() const { return last_device_seconds_ > 0 ? 1.0 / last_device_seconds_ : 0.0; }
   const FpgaCamera& camera() const { return camera_; }
 
  private:
@@ -87,6 +92,7 @@ class FpgaCameraStereo {
   cv::Mat words_, confidence_, sample_left_, sample_right_;
   CameraStereoCounters counters_;
   uint32_t pairs_seen_ = 0;
+  double last_device_seconds_ = 0;
 };
 
 }  // namespace fpga
