@@ -101,8 +101,11 @@ class Emulator {
 // pair lies (planBandsInPlace() below `core_sram_words`), else uploaded.
 struct ModernFrame {
   uint64_t rtl_cycles = 0, model_cycles = 0, upload_bus_words = 0;
+  // With `frames`: the bus words the overlap hides behind the next band's run, by the RTL's
+  // cycles and by the model's.
+  uint64_t rtl_hidden = 0, model_hidden = 0;
   bool same_words = true;
-  double fps(uint64_t cycles, uint64_t bus_words) const {
+  static double fps(uint64_t cycles, uint64_t bus_words) {
     return 1.0 / (cycles / fpga::timing::kLogicClockHz + bus_words * fpga::timing::kCpuBusWordSeconds);
   }
 };
@@ -118,8 +121,9 @@ ModernFrame modernPartFrame(const cv::Mat& left, const cv::Mat& right, const Mat
   const int W = left.cols;
   const bool sobel = o.prefilter == Prefilter::kSobelX;
   const std::vector<Band> bands =
-      frames ? planBandsInPlace(W, left.rows, o.window_size, sobel, result::kCompactWords, core_sram_words)
+      frames ? planBandsInPlace(W, left.rows, o.window_size, sobel, result::kCompactWords, core_sram_words, true)
              : planBands(W, left.rows, o.window_size, sobel, result::kCompactWords);
+  std::vector<uint64_t> read_words, rtl_cycles, model_cycles;
   for (const Band& band : bands) {
     const CompactChecks compact = compactChecksOf(checks);
     const BandRegisters b = bandRegisters(band, W, o, &compact, frames);
@@ -130,7 +134,8 @@ ModernFrame modernPartFrame(const cv::Mat& left, const cv::Mat& right, const Mat
     model_sram = rtl_sram;
     for (const BandRegisters::RegisterValue& r : b.registerValues()) core.busWrite(r.first, r.second);
     core.busWrite(reg::CONTROL, bits::CONTROL_START);
-    f.rtl_cycles += core.runWhileBusy(uint64_t(1) << 32);
+    rtl_cycles.push_back(core.runWhileBusy(uint64_t(1) << 32));
+    f.rtl_cycles += rtl_cycles.back();
     runSadCore(b, model_sram.data(), &scratch);
     f.same_words = f.same_words && std::equal(rtl_sram.begin() + b.result_base,
                                               rtl_sram.begin() + b.result_base + b.resultWords(),
@@ -138,6 +143,12 @@ ModernFrame modernPartFrame(const cv::Mat& left, const cv::Mat& right, const Mat
     const RunTiming modelled = runTiming(b, kParts[1].lanes, frames == nullptr);
     f.model_cycles += modelled.cycles;
     f.upload_bus_words += modelled.bus_words;
+    model_cycles.push_back(modelled.cycles);
+    read_words.push_back(b.resultWords());
+  }
+  if (frames) {
+    f.rtl_hidden = hiddenBusWords(read_words, rtl_cycles);
+    f.model_hidden = hiddenBusWords(read_words, model_cycles);
   }
   return f;
 }
@@ -200,20 +211,25 @@ void printCameraLines(const FpgaCase& c, const cv::Mat& left, const cv::Mat& rig
   }
   const double host_ms = median(host);
   const double modelled = 1.0 / device.modelledSeconds(), measured = 1.0 / rtl_frame.report.modelledSeconds();
-  std::printf("  %-28s | %9.2f %5.2f ms %5.2f ms | cameras on the FPGA: nothing uploaded; host %.2f ms, %.1f%% of "
-              "cpu 1t (RTL %.2f fps)\n",
+  std::printf("  %-28s | %9.2f %5.2f ms %5.2f ms | cameras on the FPGA: nothing uploaded, %d bands, %.2f ms of the "
+              "bus beside the next band; host %.2f ms, %.1f%% of cpu 1t (RTL %.2f fps)\n",
               "  compact, cameras", modelled, device.cycles / fpga::timing::kLogicClockHz * 1e3,
-              device.bus_words * fpga::timing::kCpuBusWordSeconds * 1e3, host_ms, 100.0 * host_ms / one_ms, measured);
+              device.bus_words * fpga::timing::kCpuBusWordSeconds * 1e3, device.bands,
+              device.hidden_bus_words * fpga::timing::kCpuBusWordSeconds * 1e3, host_ms, 100.0 * host_ms / one_ms,
+              measured);
   std::printf("fpga_fps: %dx%d/%d/%dx%d compact cameras modelled=%.2f rtl=%.2f host_ms=%.3f part=xc3s500e\n", c.width,
               c.height, c.disparity_range, c.window_size, c.window_size, modelled, measured, host_ms);
   fpga::FramePair frames = fpga::CameraLayout::of(c.width, c.height).pair(0);
+  // The same bands on the modern part: the same bus words, the overlap hiding as many as its
+  // (shorter) runs allow.
   const ModernFrame modern = modernPartFrame(left, right, o, checks, &frames, core_sram);
-  std::printf("  %-28s | %9.2f fps with %d lanes (RTL %.2f)%s\n", "  compact, cameras, modern", 
-              modern.fps(modern.model_cycles, device.bus_words), fpga::kParts[1].lanes,
-              modern.fps(modern.rtl_cycles, device.bus_words), modern.same_words ? "" : ": RTL WORDS DIFFER FROM THE MODEL");
+  const double modern_fps = ModernFrame::fps(modern.model_cycles, device.bus_words - modern.model_hidden),
+               modern_rtl_fps = ModernFrame::fps(modern.rtl_cycles, device.bus_words - modern.rtl_hidden);
+  std::printf("  %-28s | %9.2f fps with %d lanes (RTL %.2f)%s\n", "  compact, cameras, modern", modern_fps,
+              fpga::kParts[1].lanes, modern_rtl_fps, modern.same_words ? "" : ": RTL WORDS DIFFER FROM THE MODEL");
   std::printf("fpga_fps: %dx%d/%d/%dx%d compact cameras modelled=%.2f rtl=%.2f host_ms=%.3f part=%s\n", c.width,
-              c.height, c.disparity_range, c.window_size, c.window_size, modern.fps(modern.model_cycles, device.bus_words),
-              modern.fps(modern.rtl_cycles, device.bus_words), host_ms, fpga::kParts[1].name);
+              c.height, c.disparity_range, c.window_size, c.window_size, modern_fps, modern_rtl_fps, host_ms,
+              fpga::kParts[1].name);
 }
 
 }  // namespace
@@ -335,8 +351,8 @@ void runFpgaOffload(const std::vector<FpgaCase>& cases, int repeat,
                 statusValue(compact_rtl.status(), "modelled hardware frame rate (Hz)").c_str(), compact_ms);
     // The same frame on the modern part's configuration (the host's work is the same).
     const ModernFrame modern = modernPartFrame(left, right, o, checks);
-    const double modern_fps = modern.fps(modern.model_cycles, modern.upload_bus_words),
-                 modern_rtl_fps = modern.fps(modern.rtl_cycles, modern.upload_bus_words);
+    const double modern_fps = ModernFrame::fps(modern.model_cycles, modern.upload_bus_words),
+                 modern_rtl_fps = ModernFrame::fps(modern.rtl_cycles, modern.upload_bus_words);
     std::printf("  %-28s | %9.2f fps with %d lanes (RTL %.2f)%s\n", "  compact, modern part", modern_fps,
                 fpga::kParts[1].lanes, modern_rtl_fps, modern.same_words ? "" : ": RTL WORDS DIFFER FROM THE MODEL");
     std::printf("fpga_fps: %dx%d/%d/%dx%d compact upload modelled=%.2f rtl=%.2f host_ms=%.3f part=%s\n", c.width,

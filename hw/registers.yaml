@@ -74,6 +74,7 @@ registers:
       - {name: CAMERA_LEFT, bit: 5, description: "a camera interface for the left camera (registers CAMERA_*); clear: none"}
       - {name: CAMERA_RIGHT, bit: 6, description: "a camera interface for the right camera; stereo capture needs both bits"}
       - {name: COMPACT, bit: 8, description: "the compact mode: RESULT_WORDS 1, one word a pixel with the checks of CHECKS done on the device"}
+      - {name: OVERLAP, bit: 9, description: "the board's SRAM controller serves CPU bus reads of the SRAM while the core runs (the core's requests first): the host may read a band's results while the next band runs, into the other result region (not the core's: set by the board)"}
   - {name: LIMIT_MAX_WIDTH, offset: 0x03, access: ro, description: "widest input row, pixels (limits.max_width)"}
   - {name: LIMIT_MAX_RANGE, offset: 0x04, access: ro, description: "most disparities per pixel (limits.max_range)"}
   - {name: LIMIT_WINDOWS, offset: 0x05, access: ro, description: "bit k set: window 2k+1 supported"}

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdlib>
+#include <numeric>
 #include <random>
 #include <string>
 #include <vector>
@@ -152,14 +153,25 @@ TEST(FpgaCameraStereo, WithoutTheImagesOnlyTheResultsAndTheSampleCrossTheBus) {
   ASSERT_TRUE(stereo.open(settings, o, checks).ok());
   const cv::Mat expected = cpuDisparity(files.left[0], files.right[0], o, checks);
   // The bus words the in-place bands take: results, registers, both frames' line checksums,
-  // and the sample's block of rows (4 output rows and the 3 + 1 rows either side, both views).
+  // and the sample's block of rows (4 output rows and the 3 + 1 rows either side, both views);
+  // the bands as the overlap plans them (the model has CAPABILITIES.OVERLAP), each band's
+  // results but the last read back while the next runs.
   const CameraLayout layout = stereo.camera().layout();
   const CompactChecks c = compactChecksOf(checks);
   uint64_t expected_words = 2ull * H * camera::kLineChecksumWords + 2ull * (4 + 2 * 4) * (rowWords(W) + 2);
   FramePair frames = layout.pair(0);
-  for (const Band& band : planBandsInPlace(W, H, o.window_size, true, result::kCompactWords, layout.base)) {
-    expected_words += runTiming(bandRegisters(band, W, o, &c, &frames), limits::kParallelDisparities, false).bus_words;
+  const std::vector<Band> bands = planBandsInPlace(W, H, o.window_size, true, result::kCompactWords, layout.base, true);
+  ASSERT_GT(bands.size(), 1u) << "the overlap wants more than one band";
+  std::vector<uint64_t> read_words, cycles;
+  for (const Band& band : bands) {
+    const RunTiming t = runTiming(bandRegisters(band, W, o, &c, &frames), limits::kParallelDisparities, false);
+    expected_words += t.bus_words;
+    read_words.push_back(static_cast<uint64_t>(band.output_rows) * W);
+    cycles.push_back(t.cycles);
   }
+  const uint64_t hidden = hiddenBusWords(read_words, cycles);
+  EXPECT_EQ(hidden, std::accumulate(read_words.begin(), read_words.end() - 1, uint64_t(0)))
+      << "every band's read-back but the last's fits in the next band's run";
   const uint64_t upload_words = 2ull * rowWords(W) * H;
   for (int i = 0; i < 3; ++i) {
     CameraStereoFrame f;
@@ -169,6 +181,8 @@ TEST(FpgaCameraStereo, WithoutTheImagesOnlyTheResultsAndTheSampleCrossTheBus) {
     std::string first;
     EXPECT_EQ(differences(f.disparity, expected, &first), 0) << first;
     EXPECT_EQ(f.report.bus_words, expected_words);
+    EXPECT_EQ(f.report.hidden_bus_words, hidden);
+    EXPECT_EQ(f.report.bands, static_cast<int>(bands.size()));
     EXPECT_LT(f.report.bus_words + upload_words / 2, upload_words + W * (H - 6))
         << "fewer words than the upload and the results";
     EXPECT_GT(f.report.cycles, 0u);

@@ -6,6 +6,8 @@
 // limits as the interface says; its measured cycles within 2 % of the timing model.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <opencv2/imgproc.hpp>
 
 #include <random>
@@ -99,6 +101,57 @@ class RtlCoreOf : public ::testing::Test {
     }
   }
 
+  // The overlap (CAPABILITIES.OVERLAP): a compact CIF band of 32 result rows run alone, then
+  // again while the host reads the last band's results (a CIF band's worth, elsewhere in the
+  // SRAM) over the CPU bus through the SRAM controller. Every host word is read before the band
+  // ends, right; the core's words are the model's either way; its cycles grow by at most 2 %
+  // and stay within 2 % of the timing model (the core leaves the SRAM idle in its passes).
+  void expectOverlap() {
+    BandRegisters b;
+    b.width = 352;
+    b.window = 7;
+    b.height = 32 + 8;
+    b.stride = 176;
+    b.range = 32;
+    b.prefilter = 1;
+    b.prefilter_cap = 31;
+    b.output_first_row = 4;
+    b.output_rows = 32;
+    b.result_words = result::kCompactWords;
+    b.checks = bits::CHECKS_LEFT_RIGHT | bits::CHECKS_UNIQUENESS | 1 << bits::CHECKS_SUBPIXEL_SHIFT;
+    b.lr_max_diff = 1;
+    b.uniqueness_ratio = 819;
+    b.left_base = 0;
+    b.right_base = 8000;
+    b.result_base = 20000;
+    std::mt19937 rng(21);
+    fill(b, &rng);
+    const uint32_t last_results = 40000, words = 352 * 32;
+    for (uint32_t i = 0; i < words; ++i) rtl_sram_[last_results + i] = model_sram_[last_results + i] = rng();
+    expectSameRun(b, 1, "alone");
+    const uint32_t alone = read32(reg::CYCLES_LO);
+    for (uint32_t i = 0; i < b.resultWords(); ++i) rtl_sram_[b.result_base + i] = 0x5A5A;
+    writeBand(b, 2);
+    core_.busWrite(reg::CONTROL, bits::CONTROL_START | bits::CONTROL_IRQ_ENABLE | bits::CONTROL_IRQ_ACK);
+    typename Core::HostReads reads;
+    reads.first = last_results;
+    reads.words = words;
+    const uint64_t ran = core_.runWhileBusy(uint64_t(1) << 30, &reads);
+    ASSERT_EQ(reads.got.size(), words) << "the host read every word before the band ended";
+    EXPECT_GT(reads.last_cycle, 0u);
+    EXPECT_TRUE(std::equal(reads.got.begin(), reads.got.end(), model_sram_.begin() + last_results));
+    EXPECT_TRUE(std::equal(rtl_sram_.begin() + b.result_base, rtl_sram_.begin() + b.result_base + b.resultWords(),
+                           model_sram_.begin() + b.result_base))
+        << "the core's results unchanged by the host's reads";
+    const uint32_t overlapped = read32(reg::CYCLES_LO);
+    EXPECT_NEAR(static_cast<double>(overlapped), static_cast<double>(ran), 2);
+    EXPECT_LE(overlapped, alone * 1.02) << "alone " << alone << ", with the host reading " << overlapped;
+    EXPECT_NEAR(overlapped / static_cast<double>(runTiming(b, kLanes).cycles), 1.0, 0.02);
+    std::printf("overlap, %d lanes: band %u cycles alone, %u with the host reading %u words (its last word at "
+                "cycle %llu)\n",
+                kLanes, alone, overlapped, words, static_cast<unsigned long long>(reads.last_cycle));
+  }
+
   static BandRegisters randomBand(std::mt19937* rng) {
     BandRegisters b;
     b.window = 3 + 2 * static_cast<int>((*rng)() % 5);
@@ -149,11 +202,13 @@ TEST_F(RtlCore, IdentityCapabilitiesAndLimitsAreTheInterfaces) {
   EXPECT_EQ(core_.busRead(reg::LIMIT_MAX_WIDTH), limits::kMaxWidth);
   EXPECT_EQ(core_.busRead(reg::LIMIT_MAX_RANGE), limits::kMaxRange);
   EXPECT_EQ(core_.busRead(reg::LIMIT_PARALLEL), limits::kParallelDisparities);
-  // What the device model's power-up shows, without the camera interfaces (not the core's).
+  // What the device model's power-up shows, without the camera interfaces and the SRAM
+  // controller's overlap (the board's, not the core's).
   std::vector<uint16_t> registers(kRegisterWords), sram(kSramWords);
   DeviceEmulator model({registers.data(), sram.data()}, FaultInjection());
   model.powerUp();
-  const uint16_t cameras = bits::CAPABILITIES_CAMERA_LEFT | bits::CAPABILITIES_CAMERA_RIGHT;
+  const uint16_t cameras =
+      bits::CAPABILITIES_CAMERA_LEFT | bits::CAPABILITIES_CAMERA_RIGHT | bits::CAPABILITIES_OVERLAP;
   EXPECT_EQ(core_.busRead(reg::CAPABILITIES), registers[reg::CAPABILITIES] & ~cameras);
   EXPECT_EQ(core_.busRead(reg::LIMIT_WINDOWS), registers[reg::LIMIT_WINDOWS]);
   EXPECT_EQ(core_.busRead(reg::STATUS), 0);
@@ -201,6 +256,9 @@ TEST_F(ModernRtlCore, RandomBandsEqualTheDeviceModel) {
 
 // The core's limits: 640-pixel rows, window 11 and 3, 128 disparities from -128 and up to 255,
 // a band exactly a window high, a row exactly a window wide.
+TEST_F(RtlCore, TheHostReadsTheLastBandsResultsWhileTheNextRuns) { expectOverlap(); }
+TEST_F(ModernRtlCore, TheHostReadsTheLastBandsResultsWhileTheNextRuns) { expectOverlap(); }
+
 TEST_F(RtlCore, LimitsOfTheCore) {
   std::mt19937 rng(7);
   struct Case { int width, height, window, min_disparity, range, prefilter; };

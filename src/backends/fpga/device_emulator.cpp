@@ -53,7 +53,7 @@ void DeviceEmulator::powerUp() {
                     (limits::kPrefilterXSobel ? bits::CAPABILITIES_PREFILTER_XSOBEL : 0) |
                     bits::CAPABILITIES_RIGHT_VIEW | bits::CAPABILITIES_SECOND_BEST |
                     bits::CAPABILITIES_NEIGHBOUR_COSTS | bits::CAPABILITIES_COST_FLAGS |
-                    bits::CAPABILITIES_COMPACT |
+                    bits::CAPABILITIES_COMPACT | bits::CAPABILITIES_OVERLAP |
                     (camera_.present() ? bits::CAPABILITIES_CAMERA_LEFT | bits::CAPABILITIES_CAMERA_RIGHT : 0));
   memory_.write(reg::LIMIT_MAX_WIDTH, limits::kMaxWidth);
   memory_.write(reg::LIMIT_MAX_RANGE, limits::kMaxRange);

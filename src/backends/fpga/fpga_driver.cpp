@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <ctime>
 #include <thread>
@@ -172,7 +173,7 @@ const char* toString(DeviceFault fault) {
 }
 
 double FrameReport::modelledSeconds() const {
-  return cycles / timing::kLogicClockHz + bus_words * timing::kCpuBusWordSeconds;
+  return cycles / timing::kLogicClockHz + (bus_words - hidden_bus_words) * timing::kCpuBusWordSeconds;
 }
 
 CompactChecks compactChecksOf(const ConfidenceOptions& o) {
@@ -267,11 +268,11 @@ namespace {
 // Bands of at most as many output rows as fit `sram_words`, given the words an output row and
 // a band beside them take.
 std::vector<Band> planRows(int width, int height, int window, bool prefilter, int64_t per_output_row,
-                           int64_t per_band, uint32_t sram_words) {
+                           int64_t per_band, uint32_t sram_words, int max_rows = INT32_MAX) {
   const int r = window / 2, context = r + (prefilter ? 1 : 0);
   const int first = r, rows = height - 2 * r;  // output rows r .. height-1-r
   if (rows < 1 || width < 1) return {};
-  const int64_t most = (static_cast<int64_t>(sram_words) - per_band) / per_output_row;
+  const int64_t most = std::min<int64_t>((static_cast<int64_t>(sram_words) - per_band) / per_output_row, max_rows);
   if (most < 1) return {};
   const int count = static_cast<int>((rows + most - 1) / most);
   const int size = (rows + count - 1) / count;
@@ -297,8 +298,14 @@ std::vector<Band> planBands(int width, int height, int window, bool prefilter, i
 }
 
 std::vector<Band> planBandsInPlace(int width, int height, int window, bool prefilter, int result_words,
-                                   uint32_t sram_words) {
-  return planRows(width, height, window, prefilter, static_cast<int64_t>(width) * result_words, 0, sram_words);
+                                   uint32_t sram_words, bool overlap) {
+  if (!overlap) {
+    return planRows(width, height, window, prefilter, static_cast<int64_t>(width) * result_words, 0, sram_words);
+  }
+  // Two result regions, and bands no taller than the overlap wants them.
+  const int rows = height - 2 * (window / 2);
+  return planRows(width, height, window, prefilter, static_cast<int64_t>(width) * result_words, 0, sram_words / 2,
+                  overlapBandRows(width, rows, window));
 }
 
 Status FpgaDriver::open(const std::string& device, double timeout_s) {
@@ -331,6 +338,7 @@ Status FpgaDriver::open(std::shared_ptr<DeviceLink> link, double timeout_s) {
     return Status::Error(device + " reports limits other than hw/registers.yaml's");
   }
   compact_ = (m.read(reg::CAPABILITIES) & bits::CAPABILITIES_COMPACT) != 0;
+  overlap_ = (m.read(reg::CAPABILITIES) & bits::CAPABILITIES_OVERLAP) != 0;
   link_ = std::move(link);
   if (!reset(timeout_s)) {
     link_.reset();
@@ -398,10 +406,14 @@ DeviceFault FpgaDriver::runFrame(const Input& input, const MatcherOptions& optio
                                                       : "pairs in place are matched in the compact mode only";
     return DeviceFault::kDeviceError;
   }
+  // The overlap for pairs matched in place (nothing to upload for the next band).
+  const bool overlap = input.frames && overlap_;
   const std::vector<Band> bands =
-      input.frames ? planBandsInPlace(W, H, options.window_size, sobel, result::kCompactWords, sram_words)
+      input.frames ? planBandsInPlace(W, H, options.window_size, sobel, result::kCompactWords, sram_words, overlap)
       : compact    ? planBands(W, H, options.window_size, sobel, result::kCompactWords, sram_words)
                    : planBands(W, H, options, sram_words);
+  uint32_t region_words = 0;  // the results of a band, each of the two regions with the overlap
+  for (const Band& band : bands) region_words = std::max<uint32_t>(region_words, band.output_rows * W);
   if (bands.empty() || bands.size() > static_cast<size_t>(kMaxBands)) {
     *reason = "the " + std::to_string(sram_words) + " SRAM words below the camera frame buffers hold " +
               (bands.empty() ? std::string("no band") : "more than " + std::to_string(kMaxBands) + " bands") +
@@ -432,12 +444,35 @@ DeviceFault FpgaDriver::runFrame(const Input& input, const MatcherOptions& optio
     report->drive_cpu_ms += threadCpuMs() - started;
   }
   frame_number_ = static_cast<uint16_t>((frame_number_ + 1) & ((1 << (16 - 6)) - 1));
-  for (size_t i = 0; i < bands.size(); ++i) {
-    const DeviceFault fault = runBand(bands[i], static_cast<int>(i), input, options, compact, timeout_s, evidence,
-                                      disparity, reason, report);
-    if (fault != DeviceFault::kNone) return fault;
+  // Each band: started, waited for, read back. With the overlap, band k + 1 is started (its
+  // results into the other region) before band k is read back, so the read-back runs beside it.
+  const size_t n = bands.size();
+  RunningBand runs[2];
+  auto prepare = [&](size_t k) {
+    RunningBand& run = runs[k % 2];
+    run = RunningBand();
+    run.band = bands[k];
+    run.index = static_cast<int>(k);
+    run.registers = bandRegisters(bands[k], W, options, compact, input.frames);
+    if (overlap) run.registers.result_base = static_cast<uint32_t>(k % 2) * region_words;
+    return &run;
+  };
+  std::vector<uint64_t> read_words, cycles;
+  DeviceFault fault = startBand(prepare(0), input, reason, report);
+  if (fault == DeviceFault::kNone) fault = finishBand(&runs[0], input, timeout_s, reason, report);
+  for (size_t k = 0; k < n && fault == DeviceFault::kNone; ++k) {
+    RunningBand& run = runs[k % 2];
+    read_words.push_back(run.registers.resultWords());
+    cycles.push_back(run.cycles);
+    if (overlap && k + 1 < n) fault = startBand(prepare(k + 1), input, reason, report);
+    if (fault == DeviceFault::kNone) fault = readBand(run, options, compact, evidence, disparity, reason, report);
+    if (fault != DeviceFault::kNone || k + 1 == n) break;
+    if (!overlap) fault = startBand(prepare(k + 1), input, reason, report);
+    if (fault == DeviceFault::kNone) fault = finishBand(&runs[(k + 1) % 2], input, timeout_s, reason, report);
   }
-  report->bands = static_cast<int>(bands.size());
+  if (fault != DeviceFault::kNone) return fault;
+  if (overlap) report->hidden_bus_words = hiddenBusWords(read_words, cycles);
+  report->bands = static_cast<int>(n);
   return DeviceFault::kNone;
 }
 
@@ -475,62 +510,69 @@ void FpgaDriver::expectedInPlace(const Band& band, const BandRegisters& b, uint3
   }
 }
 
-DeviceFault FpgaDriver::runBand(const Band& band, int index, const Input& input, const MatcherOptions& o,
-                                const CompactChecks* compact, double timeout_s, MatchingEvidence* e,
-                                cv::Mat* disparity, std::string* reason, FrameReport* report) {
+DeviceFault FpgaDriver::startBand(RunningBand* run, const Input& input, std::string* reason, FrameReport* report) {
   const double started = threadCpuMs();
   DeviceMemory m = link_->memory();
-  const int W = input.width();
-  const BandRegisters b = bandRegisters(band, W, o, compact, input.frames);
-  uint32_t expected_sums[2];
+  const BandRegisters& b = run->registers;
   if (input.frames) {
-    expectedInPlace(band, b, expected_sums);
+    expectedInPlace(run->band, b, run->expected_sums);
   } else {
-    upload(band, b, input, expected_sums);
+    upload(run->band, b, input, run->expected_sums);
   }
   if (stale_interrupts_) link_->drainInterrupts();  // left by a run that outlived its timeout
   stale_interrupts_ = true;  // until this run ends as it should
   b.write(&m);
-  const uint16_t frame_id = static_cast<uint16_t>((frame_number_ << 6) | index);
-  m.write(reg::FRAME_ID, frame_id);
+  run->frame_id = static_cast<uint16_t>((frame_number_ << 6) | run->index);
+  m.write(reg::FRAME_ID, run->frame_id);
   deviceBarrier();
   // The last run's interrupt is acknowledged with this START (one CONTROL write a run).
   m.write(reg::CONTROL, bits::CONTROL_START | bits::CONTROL_IRQ_ENABLE | bits::CONTROL_IRQ_ACK);
+  report->drive_cpu_ms += threadCpuMs() - started;
   if (!link_->notifyControlWrite()) {
     *reason = "nobody serves " + link_->name();
     return DeviceFault::kGone;
   }
+  return DeviceFault::kNone;
+}
+
+DeviceFault FpgaDriver::finishBand(RunningBand* run, const Input& input, double timeout_s, std::string* reason,
+                                   FrameReport* report) {
+  const double started = threadCpuMs();
+  DeviceMemory m = link_->memory();
+  const BandRegisters& b = run->registers;
+  const std::string index = std::to_string(run->index);
   switch (link_->waitInterrupt(timeout_s)) {
     case WaitResult::kInterrupt: break;
     case WaitResult::kTimeout:
-      *reason = "band " + std::to_string(index) + " did not finish within " + std::to_string(timeout_s) + " s";
+      *reason = "band " + index + " did not finish within " + std::to_string(timeout_s) + " s";
       return DeviceFault::kTimeout;
     case WaitResult::kGone:
-      *reason = link_->name() + " vanished during band " + std::to_string(index);
+      *reason = link_->name() + " vanished during band " + index;
       return DeviceFault::kGone;
   }
   deviceBarrier();
   const uint16_t status = m.read(reg::STATUS);
   stale_interrupts_ = false;
   if (status & bits::STATUS_ERROR) {
-    *reason = "the core refused band " + std::to_string(index) + ": error code " +
+    *reason = "the core refused band " + index + ": error code " +
               std::to_string((status & bits::STATUS_ERROR_CODE) >> bits::STATUS_ERROR_CODE_SHIFT);
     return DeviceFault::kDeviceError;
   }
   if (!(status & bits::STATUS_DONE)) {
-    *reason = "interrupt without DONE in band " + std::to_string(index);
+    *reason = "interrupt without DONE in band " + index;
     return DeviceFault::kDeviceError;
   }
-  if (m.read(reg::RESULT_FRAME_ID) != frame_id) {
+  if (m.read(reg::RESULT_FRAME_ID) != run->frame_id) {
     *reason = "results of FRAME_ID " + std::to_string(m.read(reg::RESULT_FRAME_ID)) + ", not " +
-              std::to_string(frame_id);
+              std::to_string(run->frame_id);
     return DeviceFault::kFrameId;
   }
-  if (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != expected_sums[0] ||
-      m.read32(reg::INPUT_CHECKSUM_RIGHT_LO) != expected_sums[1]) {
-    *reason = "band " + std::to_string(index) + " was matched from input other than " +
+  if (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != run->expected_sums[0] ||
+      m.read32(reg::INPUT_CHECKSUM_RIGHT_LO) != run->expected_sums[1]) {
+    *reason = "band " + index + " was matched from input other than " +
               (input.frames ? "the cameras wrote" : "the host uploaded") + " (" +
-              (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != expected_sums[0] ? "left" : "right") + " input checksum)";
+              (m.read32(reg::INPUT_CHECKSUM_LEFT_LO) != run->expected_sums[0] ? "left" : "right") +
+              " input checksum)";
     return DeviceFault::kInputChecksum;
   }
   // CYCLES as the timing model gives them (the RTL is within 2 % of it): anything far off is
@@ -538,17 +580,30 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const Input& input,
   const uint32_t cycles = m.read32(reg::CYCLES_LO);
   const double modelled = static_cast<double>(runTiming(b).cycles);
   if (cycles < 0.75 * modelled || cycles > 1.25 * modelled) {
-    *reason = "band " + std::to_string(index) + " reports " + std::to_string(cycles) + " cycles; the timing model gives " +
+    *reason = "band " + index + " reports " + std::to_string(cycles) + " cycles; the timing model gives " +
               std::to_string(static_cast<uint64_t>(modelled));
     return DeviceFault::kImplausible;
   }
+  // The results' checksum, read now: the next band may run while these are read back.
+  run->result_checksum = m.read32(reg::RESULT_CHECKSUM_LO);
+  run->cycles = cycles;
   report->cycles += cycles;
   report->bus_words += runTiming(b, limits::kParallelDisparities, input.frames == nullptr).bus_words;
+  report->drive_cpu_ms += threadCpuMs() - started;
+  return DeviceFault::kNone;
+}
+
+DeviceFault FpgaDriver::readBand(const RunningBand& run, const MatcherOptions& o, const CompactChecks* compact,
+                                 MatchingEvidence* e, cv::Mat* disparity, std::string* reason, FrameReport* report) {
   const double reading = threadCpuMs();
-  report->drive_cpu_ms += reading - started;
-  // Read back (the device is idle again: the SRAM is ours) a row at a time, each word once and
-  // in address order, through the checksum into a row buffer, and convert the row while it is
-  // in the cache. On a mismatch the evidence rows are wrong: the frame is not used.
+  DeviceMemory m = link_->memory();
+  const BandRegisters& b = run.registers;
+  const Band& band = run.band;
+  const int W = b.width;
+  // Read back (the core is idle, or runs the next band into the other result region) a row at
+  // a time, each word once and in address order, through the checksum into a row buffer, and
+  // convert the row while it is in the cache. On a mismatch the evidence rows are wrong: the
+  // frame is not used.
   const size_t row_words = static_cast<size_t>(W) * b.result_words;
   if (!compact) row_.resize(row_words);
   Fletcher32 sum;
@@ -572,12 +627,13 @@ DeviceFault FpgaDriver::runBand(const Band& band, int index, const Input& input,
   }
   report->convert_ms += std::chrono::duration<double, std::milli>(converting).count();
   report->read_back_cpu_ms += threadCpuMs() - reading;
-  if (sum.value() != m.read32(reg::RESULT_CHECKSUM_LO)) {
-    *reason = "band " + std::to_string(index) + " read back with a checksum that is not the device's";
+  if (sum.value() != run.result_checksum) {
+    *reason = "band " + std::to_string(run.index) + " read back with a checksum that is not the device's";
     return DeviceFault::kChecksum;
   }
   if (!plausible) {
-    *reason = "band " + std::to_string(index) + " holds result words no correct core gives (fields out of range)";
+    *reason = "band " + std::to_string(run.index) +
+              " holds result words no correct core gives (fields out of range)";
     return DeviceFault::kImplausible;
   }
   return DeviceFault::kNone;

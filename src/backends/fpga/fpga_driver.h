@@ -42,9 +42,10 @@ bool checkCompactRow(const uint16_t* words, int width, int window, int min_dispa
 // The bands of a frame matched with `options`.
 std::vector<Band> planBands(int width, int height, const MatcherOptions& options, uint32_t sram_words = kSramWords);
 // The same for a frame matched where it lies (a camera pair in the frame buffers): only the
-// results take the core's `sram_words`.
+// results take the core's `sram_words`. With `overlap`, two result regions of half of them
+// and bands of at most overlapBandRows() (timing_model.h) output rows.
 std::vector<Band> planBandsInPlace(int width, int height, int window, bool prefilter, int result_words,
-                                   uint32_t sram_words);
+                                   uint32_t sram_words, bool overlap = false);
 // The SRAM words [0, n) the core may use now: below the camera interfaces' frame buffers
 // while they have any (CAMERA_BUFFERS > 0), else all of it.
 uint32_t coreSramWords(const DeviceMemory& memory);
@@ -112,6 +113,7 @@ struct FrameReport {
   int bands = 0;
   uint64_t cycles = 0;     // logic cycles, all bands
   uint64_t bus_words = 0;  // 16-bit CPU bus accesses
+  uint64_t hidden_bus_words = 0;  // of them, those carried while the next band ran (the overlap)
   // CPU time of the calling thread: driving the device (packing and uploading the bands,
   // registers, waiting for the interrupt), and reading the results back (through the
   // checksum, converted into the evidence planes, subpixel refinement included); of the
@@ -158,8 +160,10 @@ class FpgaDriver {
   // report's bus words: the line checksums, the registers and the results.
   DeviceFault matchCompactInPlace(const FramePair& frames, const MatcherOptions& options, const CompactChecks& checks,
                                   double timeout_s, cv::Mat* disparity, std::string* reason, FrameReport* report);
-  // Whether the open device has the compact mode.
+  // Whether the open device has the compact mode; the overlap (CAPABILITIES.OVERLAP: a pair
+  // matched in place has band k read back while band k + 1 runs).
   bool hasCompactMode() const { return compact_; }
+  bool hasOverlap() const { return overlap_; }
 
  private:
   // What a frame is matched from: host images to upload, or a pair in the frame buffers.
@@ -174,9 +178,24 @@ class FpgaDriver {
   DeviceFault runFrame(const Input& input, const MatcherOptions& options, const CompactChecks* compact,
                        double timeout_s, MatchingEvidence* evidence, cv::Mat* disparity, std::string* reason,
                        FrameReport* report);
-  DeviceFault runBand(const Band& band, int index, const Input& input, const MatcherOptions& options,
-                      const CompactChecks* compact, double timeout_s, MatchingEvidence* evidence, cv::Mat* disparity,
-                      std::string* reason, FrameReport* report);
+  // A band on its way through the device.
+  struct RunningBand {
+    Band band;
+    int index = 0;
+    BandRegisters registers;
+    uint16_t frame_id = 0;
+    uint32_t expected_sums[2] = {0, 0};  // INPUT_CHECKSUM_* a core that read the band's input gives
+    uint32_t result_checksum = 0;        // the device's RESULT_CHECKSUM, read when it ended
+    uint64_t cycles = 0;
+  };
+  // Its input uploaded (or its checksums expected), its registers and START.
+  DeviceFault startBand(RunningBand* run, const Input& input, std::string* reason, FrameReport* report);
+  // Its interrupt waited for, STATUS, FRAME_ID, the input checksums and CYCLES checked.
+  DeviceFault finishBand(RunningBand* run, const Input& input, double timeout_s, std::string* reason,
+                         FrameReport* report);
+  // Its results read back (through the checksum, checked, converted).
+  DeviceFault readBand(const RunningBand& run, const MatcherOptions& options, const CompactChecks* compact,
+                       MatchingEvidence* evidence, cv::Mat* disparity, std::string* reason, FrameReport* report);
   // Uploads the band's rows of `input`'s images, summed as the sweeps will sum them.
   void upload(const Band& band, const BandRegisters& b, const Input& input, uint32_t sums[2]);
   // What the sweeps of a band of `frames` will sum, from the line checksums (line_sums_).
@@ -186,6 +205,7 @@ class FpgaDriver {
   uint16_t frame_number_ = 0;
   bool stale_interrupts_ = true;  // an interrupt may be pending from an earlier run
   bool compact_ = false;          // CAPABILITIES.COMPACT of the open device
+  bool overlap_ = false;          // CAPABILITIES.OVERLAP
   std::vector<uint16_t> row_;  // a result row's words, read back
   std::vector<uint16_t> packed_[2];  // an input row of each image, packed for the upload
   std::vector<uint32_t> line_sums_[2];  // the line checksums of a pair matched in place

@@ -24,9 +24,27 @@ void SramControllerModel::clockEdge(bool read_request, uint32_t read_address, bo
   ++cycle_;
 }
 
+void SramControllerModel::hostRead(uint32_t address) {
+  host_address_ = address % kSramWords;
+  host_pending_ = true;
+}
+
 void SramControllerModel::sramCycle() {
   const bool want_read = !reads_.empty(), want_write = !writes_.empty();
-  if (!want_read && !want_write) return;
+  if (!want_read && !want_write) {
+    // A cycle the core leaves free: the CPU bus's read, if one waits (after a turnaround from
+    // writing, as the core's reads).
+    if (!host_pending_) return;
+    if (writing_) {
+      writing_ = false;
+      batch_ = 0;
+      return;
+    }
+    host_word_ = sram_[host_address_];
+    host_pending_ = false;
+    host_answered_ = true;
+    return;
+  }
   // Stay in the direction while it has work and its batch is not full (or the other has none).
   const bool here = writing_ ? want_write : want_read;
   const bool there = writing_ ? want_read : want_write;

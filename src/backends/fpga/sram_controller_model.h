@@ -3,7 +3,9 @@
 // (timing.sram_clock_hz, 80 MHz) behind request queues, serving one word an SRAM cycle and
 // batching reads and writes timing.sram_batch at a time with one turnaround cycle between
 // (thesis eq. 2.1); read words come back in order a fixed latency later. It reads and writes
-// the same SRAM words the host sees (DeviceMemory::sram).
+// the same SRAM words the host sees (DeviceMemory::sram). The CPU bus reaches the SRAM through
+// it too (CAPABILITIES.OVERLAP): a host read is served in an SRAM cycle the core's queues leave
+// free, so the host reads one band's results while the core runs the next.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +34,16 @@ class SramControllerModel {
   void clockEdge(bool read_request, uint32_t read_address, bool write_request, uint32_t write_address,
                  uint32_t write_data, bool write_two);
 
+  // The CPU bus's port: one read at a time (the bus waits for its answer).
+  bool hostIdle() const { return !host_pending_ && !host_answered_; }
+  void hostRead(uint32_t address);
+  // The answer of the last hostRead(), once there (taken by reading it).
+  bool hostAnswered() const { return host_answered_; }
+  uint16_t takeHostAnswer() {
+    host_answered_ = false;
+    return host_word_;
+  }
+
  private:
   struct Write { uint32_t address; uint16_t word; };
   struct Answer { uint64_t due; uint16_t word; };
@@ -45,6 +57,9 @@ class SramControllerModel {
   int phase_ = 0;          // SRAM clock phase: 8 SRAM cycles every 5 logic cycles
   bool writing_ = false;   // direction of the SRAM bus
   int batch_ = 0;          // words served in this direction since the last turnaround
+  uint32_t host_address_ = 0;
+  bool host_pending_ = false, host_answered_ = false;
+  uint16_t host_word_ = 0;
 };
 
 }  // namespace fpga

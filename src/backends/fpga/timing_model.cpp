@@ -42,5 +42,24 @@ RunTiming runTiming(const BandRegisters& b, int lanes, bool uploaded) {
   return t;
 }
 
+uint64_t hiddenBusWords(const std::vector<uint64_t>& read_words, const std::vector<uint64_t>& cycles) {
+  const double word_cycles = timing::kCpuBusWordSeconds * timing::kLogicClockHz;  // 1.85
+  uint64_t hidden = 0;
+  for (size_t k = 0; k + 1 < read_words.size() && k + 1 < cycles.size(); ++k) {
+    hidden += std::min<uint64_t>(read_words[k], static_cast<uint64_t>(cycles[k + 1] / word_cycles));
+  }
+  return hidden;
+}
+
+int overlapBandRows(int width, int rows, int window) {
+  if (rows < 1) return 1;
+  const double readback_s = static_cast<double>(width) * rows * timing::kCpuBusWordSeconds;
+  const double band_s = (timing::kStartCycles + (window + 1.0) * (width + timing::kSweepOverheadCycles)) /
+                            timing::kLogicClockHz +
+                        kRegisterAccessesPerRun * timing::kCpuBusWordSeconds;
+  const int bands = std::max(1, static_cast<int>(std::lround(std::sqrt(readback_s / band_s))));
+  return (rows + bands - 1) / bands;
+}
+
 }  // namespace fpga
 }  // namespace embedded_stereo

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "device_memory.h"
 
@@ -29,6 +30,17 @@ constexpr int kRegisterAccessesPerRun = 30;
 // modern part's). `uploaded`: both input bands went up over the bus (false: a camera pair
 // matched where it lies, only the results and the registers cross it).
 RunTiming runTiming(const BandRegisters& band, int lanes = limits::kParallelDisparities, bool uploaded = true);
+
+// The overlap (CAPABILITIES.OVERLAP): the host reads band k's results while band k + 1 runs.
+// Of `read_words[k]` (band k's result words), as many as the bus carries in `cycles[k + 1]`
+// (that band's run) are hidden behind it; the last band's are not. The bus words hidden.
+uint64_t hiddenBusWords(const std::vector<uint64_t>& read_words, const std::vector<uint64_t>& cycles);
+
+// Output rows a band for the overlap, `rows` result rows of `width` pixels matched in place
+// with `window`: the band count B that minimises what the overlap leaves (the last band's
+// read-back, readback / B) plus what more bands cost (B - 1 more bands' start, sweeps to fill
+// the line buffers and registers): B = sqrt(readback / a band's cost).
+int overlapBandRows(int width, int rows, int window);
 
 }  // namespace fpga
 }  // namespace embedded_stereo

@@ -97,6 +97,30 @@ uint64_t BasicVerilatedSadCore<Top>::runWhileBusy(uint64_t max_cycles) {
   return n;
 }
 
+template <class Top>
+uint64_t BasicVerilatedSadCore<Top>::runWhileBusy(uint64_t max_cycles, HostReads* reads) {
+  reads->got.clear();
+  reads->last_cycle = 0;
+  uint64_t n = 0, next_access = 0;
+  int phase = 0;
+  bool waiting = false;  // an access issued, its answer not yet in
+  while (n < max_cycles && top_->busy) {
+    if (waiting && memory_.hostAnswered()) {
+      reads->got.push_back(memory_.takeHostAnswer());
+      waiting = false;
+      if (reads->got.size() == reads->words) reads->last_cycle = n;
+    }
+    if (!waiting && reads->got.size() < reads->words && n >= next_access) {
+      memory_.hostRead(reads->first + static_cast<uint32_t>(reads->got.size()));
+      waiting = true;
+      next_access = n + busAccessCycles(&phase);
+    }
+    tick();
+    ++n;
+  }
+  return n;
+}
+
 template class BasicVerilatedSadCore<Vstereo_sad_core>;
 template class BasicVerilatedSadCore<Vstereo_sad_core_modern>;
 

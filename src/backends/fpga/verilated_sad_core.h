@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "sram_controller_model.h"
 
@@ -36,6 +37,17 @@ class BasicVerilatedSadCore {
   bool interrupt() const;
   // Clocks the core until STATUS.BUSY clears or `max_cycles` pass; the cycles clocked.
   uint64_t runWhileBusy(uint64_t max_cycles);
+
+  // The host reading SRAM words over the CPU bus meanwhile (the overlap: the last band's
+  // results while the core runs the next): a word an access of cpu_bus_word_ns at most, each
+  // access waiting for its answer from the SRAM controller (which serves the core first).
+  struct HostReads {
+    uint32_t first = 0, words = 0;  // SRAM words [first, first + words) in address order
+    std::vector<uint16_t> got;      // what the host read
+    uint64_t last_cycle = 0;        // the cycle of the run the last word came in (0: not all came)
+  };
+  // runWhileBusy() with `reads` going on; the cycles clocked.
+  uint64_t runWhileBusy(uint64_t max_cycles, HostReads* reads);
 
  private:
   void tick();  // one logic clock cycle
