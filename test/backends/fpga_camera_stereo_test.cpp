@@ -45,6 +45,17 @@ class PairFiles {
   }
   ~PairFiles() { std::system(("rm -rf " + dir_).c_str()); }
   std::string cameras() const { return "camera-left:" + dir_ + "/left_*.png,camera-right:" + dir_ + "/right_*.png"; }
+  // Opens `stereo` on `device` ("model:", "verilator:", with faults: "model:garbage:2,") with
+  // these files as its cameras.
+  Status open(const std::string& device, const MatcherOptions& o, const ConfidenceOptions& checks,
+              FpgaCameraStereo* stereo, double device_timeout = 1.0) const {
+    CameraStereoSettings settings;
+    settings.device = device + cameras();
+    settings.width = left[0].cols;
+    settings.height = left[0].rows;
+    settings.device_timeout = device_timeout;
+    return stereo->open(settings, o, checks);
+  }
   std::vector<cv::Mat> left, right;
 
  private:
@@ -115,11 +126,7 @@ TEST(FpgaCameraStereo, AHeldPairIsMatchedWhereItLiesAsTheCpuMatchesIt) {
   const MatcherOptions o = cameraOptions();
   const ConfidenceOptions checks;  // the defaults' left-right and uniqueness checks
   FpgaCameraStereo stereo;
-  CameraStereoSettings settings;
-  settings.device = "model:" + files.cameras();
-  settings.width = 97;
-  settings.height = 48;
-  ASSERT_TRUE(stereo.open(settings, o, checks).ok());
+  ASSERT_TRUE(files.open("model:", o, checks, &stereo).ok());
   std::vector<cv::Mat> expected;
   for (size_t k = 0; k < files.left.size(); ++k) expected.push_back(cpuDisparity(files.left[k], files.right[k], o, checks));
   int seen[2] = {0, 0};
@@ -146,11 +153,7 @@ TEST(FpgaCameraStereo, WithoutTheImagesOnlyTheResultsAndTheSampleCrossTheBus) {
   const MatcherOptions o = cameraOptions();
   const ConfidenceOptions checks;
   FpgaCameraStereo stereo;
-  CameraStereoSettings settings;
-  settings.device = "model:" + files.cameras();
-  settings.width = W;
-  settings.height = H;
-  ASSERT_TRUE(stereo.open(settings, o, checks).ok());
+  ASSERT_TRUE(files.open("model:", o, checks, &stereo).ok());
   const cv::Mat expected = cpuDisparity(files.left[0], files.right[0], o, checks);
   // The bus words the in-place bands take: results, registers, both frames' line checksums,
   // and the sample's block of rows (4 output rows and the 3 + 1 rows either side, both views);
@@ -199,12 +202,7 @@ TEST(FpgaCameraStereo, TheRtlCoreMatchesInPlaceAsTheCpuDoes) {
   checks.cost_low = 1.0;
   checks.cost_high = 60.0;
   FpgaCameraStereo stereo;
-  CameraStereoSettings settings;
-  settings.device = "verilator:" + files.cameras();
-  settings.width = 64;
-  settings.height = 24;
-  settings.device_timeout = 60;
-  ASSERT_TRUE(stereo.open(settings, o, checks).ok());
+  ASSERT_TRUE(files.open("verilator:", o, checks, &stereo, 60).ok());
   CameraStereoFrame f;
   ASSERT_TRUE(stereo.next(30.0, false, &f).ok());
   EXPECT_EQ(f.producer, "fpga (compact, in place)");
@@ -217,11 +215,7 @@ TEST(FpgaCameraStereo, ADeviceThatLiesCostsNoPair) {
   const MatcherOptions o = cameraOptions();
   const ConfidenceOptions checks;
   FpgaCameraStereo stereo;
-  CameraStereoSettings settings;
-  settings.device = "model:garbage:2," + files.cameras();
-  settings.width = 97;
-  settings.height = 48;
-  ASSERT_TRUE(stereo.open(settings, o, checks).ok());
+  ASSERT_TRUE(files.open("model:garbage:2,", o, checks, &stereo).ok());
   const cv::Mat expected = cpuDisparity(files.left[0], files.right[0], o, checks);
   int fallback = 0;
   for (int i = 0; i < 6; ++i) {
@@ -244,11 +238,7 @@ TEST(FpgaCameraStereo, AFrameBufferScribbledOnIsCaughtAndThePairNeverPublished) 
   const MatcherOptions o = cameraOptions();
   const ConfidenceOptions checks;
   FpgaCameraStereo stereo;
-  CameraStereoSettings settings;
-  settings.device = "model:input:3," + files.cameras();
-  settings.width = 97;
-  settings.height = 48;
-  ASSERT_TRUE(stereo.open(settings, o, checks).ok());
+  ASSERT_TRUE(files.open("model:input:3,", o, checks, &stereo).ok());
   const cv::Mat expected = cpuDisparity(files.left[0], files.right[0], o, checks);
   int lost = 0;
   for (int i = 0; i < 6; ++i) {
