@@ -135,6 +135,7 @@ TEST(FpgaCameraStereo, AHeldPairIsMatchedWhereItLiesAsTheCpuMatchesIt) {
     ASSERT_TRUE(stereo.next(5.0, true, &f).ok()) << "pair " << i;
     EXPECT_EQ(f.producer, "fpga (compact, in place)");
     const int k = whichPair(files, f.left);
+    EXPECT_TRUE(f.images);
     ASSERT_GE(k, 0) << "the images read out are the cameras'";
     EXPECT_EQ(cv::countNonZero(files.right[k] != f.right), 0);
     ++seen[k];
@@ -180,7 +181,8 @@ TEST(FpgaCameraStereo, WithoutTheImagesOnlyTheResultsAndTheSampleCrossTheBus) {
     CameraStereoFrame f;
     ASSERT_TRUE(stereo.next(5.0, false, &f).ok());
     EXPECT_EQ(f.producer, "fpga (compact, in place)");
-    EXPECT_TRUE(f.left.empty()) << "no images asked for, none read";
+    EXPECT_FALSE(f.images) << "no images asked for, none read";
+    EXPECT_TRUE(f.left.empty());
     std::string first;
     EXPECT_EQ(differences(f.disparity, expected, &first), 0) << first;
     EXPECT_EQ(f.report.bus_words, expected_words);
@@ -221,7 +223,9 @@ TEST(FpgaCameraStereo, ADeviceThatLiesCostsNoPair) {
   for (int i = 0; i < 6; ++i) {
     CameraStereoFrame f;
     ASSERT_TRUE(stereo.next(5.0, false, &f).ok()) << "pair " << i;
-    if (f.producer.rfind("cpu (fallback: ", 0) == 0) ++fallback;
+    const bool from_fallback = f.producer.rfind("cpu (fallback: ", 0) == 0;
+    if (from_fallback) ++fallback;
+    EXPECT_EQ(f.images, from_fallback) << "the fallback reads the pair out; the device's pairs are not";
     std::string first;
     EXPECT_EQ(differences(f.disparity, expected, &first), 0) << f.producer << ": " << first;
   }

@@ -76,6 +76,7 @@ Status FpgaCameraStereo::next(double timeout_s, bool with_images, CameraStereoFr
   ++pairs_seen_;
   f->report = FrameReport();
   f->verify_cpu_ms = 0;
+  f->images = false;
   std::string reason;
   DeviceFault fault = driver_.matchCompactInPlace(frames, options_, compact_, settings_.device_timeout, &words_,
                                                   &reason, &f->report);
@@ -87,7 +88,7 @@ Status FpgaCameraStereo::next(double timeout_s, bool with_images, CameraStereoFr
       fault = DeviceFault::kInputChecksum;
     }
     f->report.bus_words += 2ull * settings_.height * (rowWords(settings_.width) + camera::kLineChecksumWords);
-    images_read = s.ok();
+    images_read = f->images = s.ok();
     if (images_read) ++counters_.images_read;
   }
   if (fault == DeviceFault::kNone) {
@@ -119,6 +120,7 @@ Status FpgaCameraStereo::next(double timeout_s, bool with_images, CameraStereoFr
     return Status::Error("pair " + std::to_string(f->pair.sequence) + " lost (" + why + "): " + s.message());
   }
   if (!released.ok()) return released;
+  f->images = true;
   ++counters_.images_read;
   ConfidenceStatistics statistics;
   s = fallback_.compute(f->left, f->right, &fallback_evidence_);

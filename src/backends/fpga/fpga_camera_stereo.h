@@ -41,7 +41,8 @@ struct CameraStereoSettings {
 struct CameraStereoFrame {
   CameraPair pair;
   cv::Mat disparity;    // CV_32FC1 in pixels, NaN invalid: the disparity after the checks
-  cv::Mat left, right;  // CV_8UC1, the pair's images when next() was asked for them (else untouched)
+  cv::Mat left, right;  // CV_8UC1, the pair's images when `images` (else an earlier pair's, or empty)
+  bool images = false;  // left and right hold this pair's images (asked for, or read out for the fallback)
   std::string producer;  // "fpga (compact, in place)" or "cpu (fallback: why)"
   FrameReport report;    // the device's part: cycles, and every bus word (the sample's rows and the images included)
   double verify_cpu_ms = 0;  // of the host's time, the sample

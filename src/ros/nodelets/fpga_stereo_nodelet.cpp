@@ -273,8 +273,9 @@ void FpgaStereoNodelet::publish(const fpga::CameraStereoFrame& frame) {
     infos[i] = boost::make_shared<sensor_msgs::CameraInfo>(c.info_manager->getCameraInfo());
     infos[i]->header = header;
     const cv::Mat& view = i == 0 ? frame.left : frame.right;
-    if (!view.empty() && view.size() == size) {
-      // The images were read out because someone wanted them.
+    if (frame.images && view.size() == size) {
+      // The pair's images were read out (someone wanted them when it was matched, or for the
+      // fallback): never an earlier pair's under this pair's stamp.
       if (c.image.getNumSubscribers() > 0) {
         const boost::shared_ptr<sensor_msgs::Image> image = c.image_pool.take();
         toImageMessage(view, "mono8", header, image.get());
