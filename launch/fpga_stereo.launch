@@ -38,6 +38,12 @@
   <arg name="publish_rig" default="true"/>
   <arg name="rig_frame" default="stereo_rig"/>
   <arg name="rig_parent_frame" default=""/>
+  <arg name="rig_x" default="0"/>
+  <arg name="rig_y" default="0"/>
+  <arg name="rig_z" default="0"/>
+  <arg name="rig_roll" default="0"/>
+  <arg name="rig_pitch" default="0"/>
+  <arg name="rig_yaw" default="0"/>
 
   <group ns="$(arg namespace)">
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="$(arg manager_output)"/>
@@ -71,6 +77,12 @@
           args="load embedded_stereo/stereo_rig $(arg manager)">
       <param name="base_frame" value="$(arg rig_frame)"/>
       <param name="parent_frame" value="$(arg rig_parent_frame)"/>
+      <param name="x" value="$(arg rig_x)"/>
+      <param name="y" value="$(arg rig_y)"/>
+      <param name="z" value="$(arg rig_z)"/>
+      <param name="roll" value="$(arg rig_roll)"/>
+      <param name="pitch" value="$(arg rig_pitch)"/>
+      <param name="yaw" value="$(arg rig_yaw)"/>
     </node>
   </group>
 </launch>

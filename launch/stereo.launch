@@ -7,6 +7,11 @@
        roslaunch embedded_stereo stereo.launch source:=files left_pattern:='/data/left*.png' \
            right_pattern:='/data/right*.png' rate:=5 left_camera_info_url:=... right_camera_info_url:=...
        roslaunch embedded_stereo stereo.launch rectify_mode:=affine affine_file:=/path/affine.yaml
+       roslaunch embedded_stereo stereo.launch source:=fpga match_on_device:=true fpga_device:=uio:/dev/uio0 ...
+     With source fpga and match_on_device true the pairs are matched on the device where the
+     FPGA's cameras wrote them (launch/fpga_stereo.launch: its fpga_stereo nodelet instead of
+     capture, rectify, disparity and confidence_filter; the images read out only for their
+     subscribers; a rig that needs no rectification).
      Capture starts when something subscribes (the pipeline does, lazily, when its outputs are
      wanted) and stops when nothing does. Every pipeline.launch argument passes through. -->
 <launch>
@@ -31,6 +36,8 @@
   <arg name="video" default=""/>             <!-- files: a side-by-side video instead -->
   <arg name="loop" default="true"/>
   <arg name="fpga_device" default="model"/>  <!-- fpga: shm:NAME, uio:/dev/uioN or model -->
+  <arg name="match_on_device" default="false"/>  <!-- fpga: match the pairs where the cameras wrote them -->
+  <arg name="on_device" value="$(eval source == 'fpga' and str(match_on_device).lower() == 'true')"/>
   <arg name="left_frame_id" default="left_camera_optical_frame"/>
   <arg name="right_frame_id" default="right_camera_optical_frame"/>
   <arg name="left_camera_info_url" default=""/>
@@ -110,7 +117,36 @@
   <arg name="fill" default=""/>
   <arg name="fill_window_size" default=""/>
 
-  <group ns="$(arg namespace)">
+  <include if="$(arg on_device)" file="$(find embedded_stereo)/launch/fpga_stereo.launch">
+    <arg name="namespace" value="$(arg namespace)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="manager_output" value="$(arg manager_output)"/>
+    <arg name="config" value="$(arg config)"/>
+    <arg name="fpga_device" value="$(arg fpga_device)"/>
+    <arg name="width" value="$(arg width)"/>
+    <arg name="height" value="$(arg height)"/>
+    <arg if="$(eval arg('device_timeout') != '')" name="device_timeout" value="$(arg device_timeout)"/>
+    <arg name="retry_period" value="$(arg retry_period)"/>
+    <arg name="emulator" value="$(arg emulator)"/>
+    <arg name="emulator_args" value="$(arg emulator_args)"/>
+    <arg name="left_frame_id" value="$(arg left_frame_id)"/>
+    <arg name="right_frame_id" value="$(arg right_frame_id)"/>
+    <arg name="left_camera_info_url" value="$(arg left_camera_info_url)"/>
+    <arg name="right_camera_info_url" value="$(arg right_camera_info_url)"/>
+    <arg name="depth_encoding" value="$(arg depth_encoding)"/>
+    <arg name="target_frame" value="$(arg target_frame)"/>
+    <arg name="publish_rig" value="$(arg publish_rig)"/>
+    <arg name="rig_frame" value="$(arg rig_frame)"/>
+    <arg name="rig_parent_frame" value="$(arg rig_parent_frame)"/>
+    <arg name="rig_x" value="$(arg rig_x)"/>
+    <arg name="rig_y" value="$(arg rig_y)"/>
+    <arg name="rig_z" value="$(arg rig_z)"/>
+    <arg name="rig_roll" value="$(arg rig_roll)"/>
+    <arg name="rig_pitch" value="$(arg rig_pitch)"/>
+    <arg name="rig_yaw" value="$(arg rig_yaw)"/>
+  </include>
+
+  <group unless="$(arg on_device)" ns="$(arg namespace)">
     <node pkg="nodelet" type="nodelet" name="capture"
           args="load embedded_stereo/capture $(arg manager)" output="screen">
       <param name="source" value="$(arg source)"/>
@@ -138,7 +174,7 @@
     </node>
   </group>
 
-  <include file="$(find embedded_stereo)/launch/pipeline.launch">
+  <include unless="$(arg on_device)" file="$(find embedded_stereo)/launch/pipeline.launch">
     <arg name="namespace" value="$(arg namespace)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="true"/>
