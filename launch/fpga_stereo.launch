@@ -12,7 +12,8 @@
      The cameras must need no rectification (the device has none): calibrations of an aligned
      rig, as rectify mode none takes them. The matching and confidence parameters come from
      `config`; only the checks the device runs are taken (left-right, uniqueness, cost
-     thresholds); a config with other checks is refused with the reason. -->
+     thresholds); a config with other checks is refused with the reason. Both sets can be changed
+     at run time with dynamic_reconfigure (fpga_stereo/matching, fpga_stereo/confidence). -->
 <launch>
   <arg name="namespace" default="stereo"/>
   <arg name="manager" default="stereo_nodelet_manager"/>
@@ -54,7 +55,9 @@
 
     <node pkg="nodelet" type="nodelet" name="fpga_stereo"
           args="load embedded_stereo/fpga_stereo $(arg manager)">
-      <rosparam command="load" file="$(arg config)"/>
+      <!-- the matching and confidence parameters, each with its dynamic_reconfigure server -->
+      <rosparam command="load" file="$(arg config)" ns="matching"/>
+      <rosparam command="load" file="$(arg config)" ns="confidence"/>
       <param name="fpga_device" value="$(arg fpga_device)"/>
       <param name="width" value="$(arg width)"/>
       <param name="height" value="$(arg height)"/>

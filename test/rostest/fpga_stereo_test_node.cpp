@@ -7,7 +7,9 @@
 //    stamps, every disparity equals bit for bit the CPU backend + confidence filter (the
 //    config's checks) on those images, the frames the device lied about included, and the
 //    cloud's points lie at f B / 8 = 2.5 m;
-//  - the diagnostics count the pairs the fallback matched and the images read out.
+//  - the diagnostics count the pairs the fallback matched and the images read out;
+//  - dynamic_reconfigure: a uniqueness ratio set on ~confidence takes effect (the disparities
+//    after it equal the CPU's with that ratio), a check the device does not run is refused.
 // Private parameters: namespace, config.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -18,6 +20,7 @@
 #include <string>
 
 #include <cv_bridge/cv_bridge.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -68,6 +71,41 @@ bool waitUntil(Predicate done, double timeout_s) {
 }
 
 cv::Mat pixels(const sensor_msgs::Image& image) { return cv_bridge::toCvCopy(image)->image; }
+
+// Pixels of `disparity` (geometric, f and T as the rig's: equal to the pixel disparities here)
+// that differ from the CPU backend + confidence filter with `options` on `left`, `right`.
+int differencesFromCpu(const stereo_msgs::DisparityImage& disparity, const sensor_msgs::Image& left,
+                       const sensor_msgs::Image& right, const tools::StereoOptions& options) {
+  CpuBackend cpu;
+  ConfidenceFilter filter;
+  MatchingEvidence e;
+  cv::Mat expected, confidence;
+  ConfidenceStatistics statistics;
+  if (!cpu.configure(options.matcher).ok() || !filter.setOptions(options.confidence).ok() ||
+      !cpu.compute(pixels(left), pixels(right), &e).ok() || !filter.apply(e, &expected, &confidence, &statistics).ok()) {
+    return -1;
+  }
+  const cv::Mat d = pixels(disparity.image);
+  int differ = 0;
+  for (int y = 0; y < d.rows; ++y)
+    for (int x = 0; x < d.cols; ++x) {
+      const float u = d.at<float>(y, x), v = expected.at<float>(y, x);
+      differ += !((std::isnan(u) && std::isnan(v)) || u == v);
+    }
+  return differ;
+}
+
+// Sets parameters of the fpga_stereo nodelet's `server` (matching, confidence) as dynparam does;
+// the config the server answers with.
+bool reconfigure(const std::string& ns, const std::string& server, const dynamic_reconfigure::Config& config,
+                 dynamic_reconfigure::Config* answer) {
+  dynamic_reconfigure::Reconfigure srv;
+  srv.request.config = config;
+  const std::string name = ns + "/fpga_stereo/" + server + "/set_parameters";
+  if (!ros::service::waitForService(name, ros::Duration(10)) || !ros::service::call(name, srv)) return false;
+  *answer = srv.response.config;
+  return true;
+}
 
 TEST(FpgaStereo, TheCamerasAreMatchedOnTheDeviceAndTheImagesReadOnlyWhenWanted) {
   ros::NodeHandle nh, pnh("~");
@@ -139,27 +177,12 @@ TEST(FpgaStereo, TheCamerasAreMatchedOnTheDeviceAndTheImagesReadOnlyWhenWanted) 
   EXPECT_TRUE(waitUntil([&] {
     return r.value(ns, "pairs read out (images subscribed, or the fallback)") > r.value(ns, "pairs on the fallback");
   }, 10.0)) << "the images read out for their subscribers";
-  CpuBackend cpu;
-  ASSERT_TRUE(cpu.configure(options.matcher).ok());
-  ConfidenceFilter filter;
-  ASSERT_TRUE(filter.setOptions(options.confidence).ok());
-  std::lock_guard<std::mutex> lock(r.mutex);
+  std::unique_lock<std::mutex> lock(r.mutex);
   int compared = 0;
   for (const auto& kv : r.disparity) {
     if (!r.left.count(kv.first) || !r.right.count(kv.first)) continue;
-    MatchingEvidence e;
-    ASSERT_TRUE(cpu.compute(pixels(*r.left[kv.first]), pixels(*r.right[kv.first]), &e).ok());
-    cv::Mat expected, confidence;
-    ConfidenceStatistics statistics;
-    ASSERT_TRUE(filter.apply(e, &expected, &confidence, &statistics).ok());
-    const cv::Mat d = pixels(kv.second->image);
-    int differ = 0;
-    for (int y = 0; y < d.rows; ++y)
-      for (int x = 0; x < d.cols; ++x) {
-        const float u = d.at<float>(y, x), v = expected.at<float>(y, x);
-        differ += !((std::isnan(u) && std::isnan(v)) || u == v);
-      }
-    EXPECT_EQ(differ, 0) << "pair at " << kv.first;
+    EXPECT_EQ(differencesFromCpu(*kv.second, *r.left[kv.first], *r.right[kv.first], options), 0)
+        << "pair at " << kv.first;
     ++compared;
   }
   EXPECT_GE(compared, 9);
@@ -172,6 +195,42 @@ TEST(FpgaStereo, TheCamerasAreMatchedOnTheDeviceAndTheImagesReadOnlyWhenWanted) 
   }
   EXPECT_GT(finite, 0);
   EXPECT_GE(at_depth, finite * 95 / 100) << "f B / d = 200 * 0.1 / 8";
+  lock.unlock();
+
+  // dynamic_reconfigure: a check the device does not run is refused (the server answers with
+  // the config kept), a uniqueness ratio of 1 takes effect.
+  dynamic_reconfigure::Config texture, ratio, answer;
+  dynamic_reconfigure::BoolParameter on;
+  on.name = "texture_check";
+  on.value = true;
+  texture.bools.push_back(on);
+  ASSERT_TRUE(reconfigure(ns, "confidence", texture, &answer));
+  for (const auto& b : answer.bools)
+    if (b.name == "texture_check") EXPECT_FALSE(b.value) << "the texture check is the host's: refused";
+  dynamic_reconfigure::DoubleParameter one;
+  one.name = "uniqueness_ratio";
+  one.value = 1.0;
+  ratio.doubles.push_back(one);
+  ASSERT_TRUE(reconfigure(ns, "confidence", ratio, &answer));
+  const ros::Time changed = ros::Time::now();
+  tools::StereoOptions strict = options;
+  strict.confidence.uniqueness_ratio = 1.0;
+  auto after = [&] {
+    int n = 0;
+    for (const auto& kv : r.disparity)
+      n += kv.first > changed.toNSec() + 500000000ull && r.left.count(kv.first) && r.right.count(kv.first);
+    return n;
+  };
+  ASSERT_TRUE(waitUntil([&] { std::lock_guard<std::mutex> l(r.mutex); return after() >= 3; }, 30.0))
+      << "no disparity after the reconfiguration";
+  lock.lock();
+  for (const auto& kv : r.disparity) {
+    if (kv.first <= changed.toNSec() + 500000000ull || !r.left.count(kv.first) || !r.right.count(kv.first)) continue;
+    EXPECT_EQ(differencesFromCpu(*kv.second, *r.left[kv.first], *r.right[kv.first], strict), 0)
+        << "pair at " << kv.first << " after uniqueness_ratio 1";
+    EXPECT_GT(differencesFromCpu(*kv.second, *r.left[kv.first], *r.right[kv.first], options), 0)
+        << "the ratio changed the output";
+  }
 }
 
 }  // namespace

@@ -10,9 +10,12 @@
 //                                      mono8, only while someone subscribes to them: then the
 //                                      pair is read out over the bus too
 // The cameras must need no rectification (a rig aligned as rectify mode none takes it; the
-// device has no rectifier). Matching and confidence parameters are read once, at start, from
-// the private namespace (the flat YAML of config/default.yaml); only the checks the device runs
-// are taken (left-right, uniqueness, cost thresholds). It runs while anyone subscribes to any
+// device has no rectifier). The matching and confidence parameters are the disparity and
+// confidence_filter nodelets', with dynamic_reconfigure servers of their own in the private
+// namespaces `matching` and `confidence` (the launch file loads the flat YAML of
+// config/default.yaml into both); only the checks the device runs are taken (left-right,
+// uniqueness, cost thresholds: others are refused with the reason, as invalid values are), and a
+// change reopens the device between two pairs. It runs while anyone subscribes to any
 // of its topics; a device that cannot be opened is reported (throttled error, diagnostics) and
 // retried every retry_period seconds. A device fault costs no pair (the CPU matches it, the
 // diagnostics count it); a pair whose frame buffer was corrupted is reported and skipped.
@@ -26,7 +29,9 @@
 
 #include <boost/bind/bind.hpp>
 #include <boost/make_shared.hpp>
+#include <boost/thread/recursive_mutex.hpp>
 #include <camera_info_manager/camera_info_manager.h>
+#include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -36,15 +41,19 @@
 
 #include "embedded_stereo/ConfidenceFilterConfig.h"
 #include "embedded_stereo/DisparityConfig.h"
+#include "embedded_stereo/backends/fpga_backend.h"
 #include "embedded_stereo/ros/config_conversion.h"
 #include "embedded_stereo/ros/disparity_image_conversion.h"
 #include "embedded_stereo/ros/image_conversion.h"
 #include "embedded_stereo/ros/message_pool.h"
 #include "embedded_stereo/ros/stereo_geometry.h"
 #include "../../backends/fpga/fpga_camera_stereo.h"
+#include "config_guard.h"
 #include "nodelet_diagnostics.h"
 
 namespace embedded_stereo {
+
+using namespace boost::placeholders;  // _1, _2 of boost::bind
 
 class FpgaStereoNodelet : public nodelet::Nodelet {
  public:
@@ -60,17 +69,28 @@ class FpgaStereoNodelet : public nodelet::Nodelet {
   };
 
   void onInit() override;
+  void matchingCb(DisparityConfig& config, uint32_t level);
+  void confidenceCb(ConfidenceFilterConfig& config, uint32_t level);
   void wake();
   bool wanted() const;
   bool imagesWanted() const;
   void pause(double seconds);
   void loop();
-  void publish(const fpga::CameraStereoFrame& frame);
+  void publish(const fpga::CameraStereoFrame& frame, const MatcherOptions& options);
   BackendStatus backendStatus() const;
 
   fpga::CameraStereoSettings settings_;
+  // The parameters (options_mutex_): set by the dynamic_reconfigure callbacks, taken by the
+  // loop thread when `reconfigured_`.
+  std::mutex options_mutex_;
   MatcherOptions options_;
   ConfidenceOptions checks_;
+  bool reconfigured_ = false;
+  boost::recursive_mutex matching_config_mutex_, confidence_config_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<DisparityConfig>> matching_server_;
+  std::unique_ptr<dynamic_reconfigure::Server<ConfidenceFilterConfig>> confidence_server_;
+  ConfigGuard<DisparityConfig> matching_guard_;
+  ConfigGuard<ConfidenceFilterConfig> confidence_guard_;
   double retry_period_ = 1.0;
   Camera cameras_[2];
   ros::Publisher disparity_pub_;
@@ -111,15 +131,6 @@ void FpgaStereoNodelet::onInit() {
     NODELET_ERROR("retry_period %g refused: must be > 0 s; using 1", retry_period_);
     retry_period_ = 1.0;
   }
-  // The matching and confidence parameters as the disparity and confidence_filter nodelets
-  // take them (their dynamic_reconfigure descriptions give the defaults and the ranges).
-  DisparityConfig matching = DisparityConfig::__getDefault__();
-  matching.__fromServer__(private_nh);
-  ConfidenceFilterConfig confidence = ConfidenceFilterConfig::__getDefault__();
-  confidence.__fromServer__(private_nh);
-  Status status = toMatcherOptions(matching, &options_);
-  if (status) status = toConfidenceOptions(confidence, &checks_);
-
   const std::string sides[2] = {"left", "right"};
   std::string frame_ids[2], urls[2];
   private_nh.param("left_frame_id", frame_ids[0], std::string("left_camera_optical_frame"));
@@ -149,13 +160,50 @@ void FpgaStereoNodelet::onInit() {
   disparity_pub_ = nh.advertise<stereo_msgs::DisparityImage>("disparity", 1, cb, cb);
   diagnostics_.init(nh, private_nh, getName());
   diagnostics_.setBackendSource([this] { return backendStatus(); });
-  if (!status) {
-    NODELET_ERROR("fpga_stereo: %s; nothing will be published", status.message().c_str());
-    return;
-  }
+  // The parameters as the disparity and confidence_filter nodelets take them (their
+  // descriptions give the defaults and the ranges); the servers call back at once with the
+  // values in their namespaces.
+  matching_server_.reset(new dynamic_reconfigure::Server<DisparityConfig>(matching_config_mutex_,
+                                                                          ros::NodeHandle(private_nh, "matching")));
+  matching_server_->setCallback(boost::bind(&FpgaStereoNodelet::matchingCb, this, _1, _2));
+  confidence_server_.reset(new dynamic_reconfigure::Server<ConfidenceFilterConfig>(
+      confidence_config_mutex_, ros::NodeHandle(private_nh, "confidence")));
+  confidence_server_->setCallback(boost::bind(&FpgaStereoNodelet::confidenceCb, this, _1, _2));
   NODELET_INFO("fpga_stereo: the cameras of %s, %dx%d, matched on the device; starting when someone subscribes",
                settings_.device.c_str(), settings_.width, settings_.height);
   thread_ = std::thread(&FpgaStereoNodelet::loop, this);
+}
+
+void FpgaStereoNodelet::matchingCb(DisparityConfig& config, uint32_t /*level*/) {
+  MatcherOptions options;
+  const Status status = toMatcherOptions(config, &options);
+  std::lock_guard<std::mutex> lock(options_mutex_);
+  const std::string refused = matching_guard_.update(&config, status, "matching parameters");
+  if (!refused.empty()) {
+    NODELET_ERROR("fpga_stereo: %s", refused.c_str());
+    return;
+  }
+  options_ = options;
+  reconfigured_ = true;
+  wake();
+}
+
+void FpgaStereoNodelet::confidenceCb(ConfidenceFilterConfig& config, uint32_t /*level*/) {
+  ConfidenceOptions checks;
+  Status status = toConfidenceOptions(config, &checks);
+  if (status && !FpgaBackend::compactFits(checks)) {
+    status = Status::Error("the device runs the left-right, uniqueness and cost threshold checks only (no texture, "
+                           "second-best, multi-window or speckle check, no min_confidence, fill invalidate)");
+  }
+  std::lock_guard<std::mutex> lock(options_mutex_);
+  const std::string refused = confidence_guard_.update(&config, status, "confidence parameters");
+  if (!refused.empty()) {
+    NODELET_ERROR("fpga_stereo: %s", refused.c_str());
+    return;
+  }
+  checks_ = checks;
+  reconfigured_ = true;
+  wake();
 }
 
 void FpgaStereoNodelet::wake() {
@@ -212,7 +260,23 @@ BackendStatus FpgaStereoNodelet::backendStatus() const {
 void FpgaStereoNodelet::loop() {
   bool open = false;
   fpga::CameraStereoFrame frame;
+  MatcherOptions options;  // the ones the device runs with
   while (!stopping_) {
+    bool valid;
+    {
+      // Nothing valid to run with (refused at start): wait for dynamic_reconfigure. New
+      // parameters: opened again with them below, between two pairs.
+      std::lock_guard<std::mutex> lock(options_mutex_);
+      valid = matching_guard_.valid() && confidence_guard_.valid();
+      if ((!valid || reconfigured_) && open) {
+        stereo_.close();
+        open = false;
+      }
+    }
+    if (!valid) {
+      pause(1.0);
+      continue;
+    }
     if (!wanted()) {
       if (open) stereo_.close();
       open = false;
@@ -224,7 +288,14 @@ void FpgaStereoNodelet::loop() {
       continue;
     }
     if (!open) {
-      const Status s = stereo_.open(settings_, options_, checks_);
+      ConfidenceOptions checks;
+      {
+        std::lock_guard<std::mutex> lock(options_mutex_);
+        options = options_;
+        checks = checks_;
+        reconfigured_ = false;
+      }
+      const Status s = stereo_.open(settings_, options, checks);
       std::lock_guard<std::mutex> lock(status_mutex_);
       if (!s) {
         last_error_ = s.message();
@@ -256,12 +327,12 @@ void FpgaStereoNodelet::loop() {
       continue;
     }
     if (frame.producer.rfind("cpu", 0) == 0) NODELET_WARN_THROTTLE(5.0, "fpga_stereo: %s", frame.producer.c_str());
-    publish(frame);
+    publish(frame, options);
   }
   if (open) stereo_.close();
 }
 
-void FpgaStereoNodelet::publish(const fpga::CameraStereoFrame& frame) {
+void FpgaStereoNodelet::publish(const fpga::CameraStereoFrame& frame, const MatcherOptions& options) {
   std_msgs::Header header;
   header.stamp.fromNSec(static_cast<uint64_t>(frame.pair.left_stamp_ns));
   header.seq = static_cast<uint32_t>(frame.pair.sequence);
@@ -299,9 +370,9 @@ void FpgaStereoNodelet::publish(const fpga::CameraStereoFrame& frame) {
     return;
   }
   DisparityRange range;
-  range.min_disparity = options_.min_disparity;
-  range.disparity_range = options_.disparity_range;
-  range.subpixel = options_.subpixel != Subpixel::kOff;
+  range.min_disparity = options.min_disparity;
+  range.disparity_range = options.disparity_range;
+  range.subpixel = options.subpixel != Subpixel::kOff;
   header.frame_id = cameras_[0].frame_id;
   const boost::shared_ptr<stereo_msgs::DisparityImage> message = disparity_pool_.take();
   s = toDisparityImage(frame.disparity, geometry, range, header, message.get());
