@@ -457,7 +457,10 @@ DeviceFault FpgaDriver::runFrame(const Input& input, const MatcherOptions& optio
     if (overlap) run.registers.result_base = static_cast<uint32_t>(k % 2) * region_words;
     return &run;
   };
-  std::vector<uint64_t> read_words, cycles;
+  std::vector<uint64_t>& read_words = overlap_words_;
+  std::vector<uint64_t>& cycles = overlap_cycles_;
+  read_words.clear();
+  cycles.clear();
   DeviceFault fault = startBand(prepare(0), input, reason, report);
   if (fault == DeviceFault::kNone) fault = finishBand(&runs[0], input, timeout_s, reason, report);
   for (size_t k = 0; k < n && fault == DeviceFault::kNone; ++k) {

@@ -209,6 +209,7 @@ class FpgaDriver {
   std::vector<uint16_t> row_;  // a result row's words, read back
   std::vector<uint16_t> packed_[2];  // an input row of each image, packed for the upload
   std::vector<uint32_t> line_sums_[2];  // the line checksums of a pair matched in place
+  std::vector<uint64_t> overlap_words_, overlap_cycles_;  // each band's result words and CYCLES, a frame
 };
 
 }  // namespace fpga
