@@ -105,8 +105,13 @@ struct ModernFrame {
   // cycles and by the model's.
   uint64_t rtl_hidden = 0, model_hidden = 0;
   bool same_words = true;
-  static double fps(uint64_t cycles, uint64_t bus_words) {
-    return 1.0 / (cycles / fpga::timing::kLogicClockHz + bus_words * fpga::timing::kCpuBusWordSeconds);
+  // The frame rate with `cycles` and `bus_words`, `hidden` of them beside the next band.
+  static double fps(uint64_t cycles, uint64_t bus_words, uint64_t hidden = 0) {
+    fpga::FrameReport report;
+    report.cycles = cycles;
+    report.bus_words = bus_words;
+    report.hidden_bus_words = hidden;
+    return 1.0 / report.modelledSeconds();
   }
 };
 ModernFrame modernPartFrame(const cv::Mat& left, const cv::Mat& right, const MatcherOptions& o,
@@ -187,13 +192,15 @@ void printCameraLines(const FpgaCase& c, const cv::Mat& left, const cv::Mat& rig
   settings.device_timeout = 10;
   fpga::FpgaCameraStereo stereo;
   Status s = stereo.open(settings, o, checks);
-  std::vector<double> host;
+  std::vector<double> host, verify;
   fpga::CameraStereoFrame frame;
   for (int i = 0; i < repeat + 2 && s.ok(); ++i) {
     const double t0 = threadCpuMs();
     s = stereo.next(5.0, false, &frame);
     if (s.ok() && frame.producer != "fpga (compact, in place)") s = Status::Error("not from the device: " + frame.producer);
-    if (i >= 2) host.push_back(threadCpuMs() - t0);
+    if (i < 2) continue;
+    host.push_back(threadCpuMs() - t0);
+    verify.push_back(frame.verify_cpu_ms);
   }
   const fpga::FrameReport device = frame.report;
   const uint32_t core_sram = stereo.camera().layout().base;
@@ -212,19 +219,19 @@ void printCameraLines(const FpgaCase& c, const cv::Mat& left, const cv::Mat& rig
   const double host_ms = median(host);
   const double modelled = 1.0 / device.modelledSeconds(), measured = 1.0 / rtl_frame.report.modelledSeconds();
   std::printf("  %-28s | %9.2f %5.2f ms %5.2f ms | cameras on the FPGA: nothing uploaded, %d bands, %.2f ms of the "
-              "bus beside the next band; host %.2f ms, %.1f%% of cpu 1t (RTL %.2f fps)\n",
+              "bus beside the next band; host %.2f ms, %.1f%% of cpu 1t, of it the sample %.2f ms (RTL %.2f fps)\n",
               "  compact, cameras", modelled, device.cycles / fpga::timing::kLogicClockHz * 1e3,
               device.bus_words * fpga::timing::kCpuBusWordSeconds * 1e3, device.bands,
               device.hidden_bus_words * fpga::timing::kCpuBusWordSeconds * 1e3, host_ms, 100.0 * host_ms / one_ms,
-              measured);
+              median(verify), measured);
   std::printf("fpga_fps: %dx%d/%d/%dx%d compact cameras modelled=%.2f rtl=%.2f host_ms=%.3f part=xc3s500e\n", c.width,
               c.height, c.disparity_range, c.window_size, c.window_size, modelled, measured, host_ms);
   fpga::FramePair frames = fpga::CameraLayout::of(c.width, c.height).pair(0);
   // The same bands on the modern part: the same bus words, the overlap hiding as many as its
   // (shorter) runs allow.
   const ModernFrame modern = modernPartFrame(left, right, o, checks, &frames, core_sram);
-  const double modern_fps = ModernFrame::fps(modern.model_cycles, device.bus_words - modern.model_hidden),
-               modern_rtl_fps = ModernFrame::fps(modern.rtl_cycles, device.bus_words - modern.rtl_hidden);
+  const double modern_fps = ModernFrame::fps(modern.model_cycles, device.bus_words, modern.model_hidden),
+               modern_rtl_fps = ModernFrame::fps(modern.rtl_cycles, device.bus_words, modern.rtl_hidden);
   std::printf("  %-28s | %9.2f fps with %d lanes (RTL %.2f)%s\n", "  compact, cameras, modern", modern_fps,
               fpga::kParts[1].lanes, modern_rtl_fps, modern.same_words ? "" : ": RTL WORDS DIFFER FROM THE MODEL");
   std::printf("fpga_fps: %dx%d/%d/%dx%d compact cameras modelled=%.2f rtl=%.2f host_ms=%.3f part=%s\n", c.width,

@@ -188,8 +188,8 @@ TEST(FpgaCameraStereo, WithoutTheImagesOnlyTheResultsAndTheSampleCrossTheBus) {
     EXPECT_EQ(f.report.bus_words, expected_words);
     EXPECT_EQ(f.report.hidden_bus_words, hidden);
     EXPECT_EQ(f.report.bands, static_cast<int>(bands.size()));
-    EXPECT_LT(f.report.bus_words + upload_words / 2, upload_words + W * (H - 6))
-        << "fewer words than the upload and the results";
+    EXPECT_LT(f.report.bus_words, W * (H - 6) + upload_words / 2)
+        << "the results and less than half an upload's words beside them";
     EXPECT_GT(f.report.cycles, 0u);
   }
 }

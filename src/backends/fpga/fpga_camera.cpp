@@ -286,9 +286,9 @@ Status FpgaCamera::holdPair(double timeout_s, CameraPair* pair, FramePair* frame
   return Status::Ok();
 }
 
-Status FpgaCamera::copyHeld(cv::Mat* left, cv::Mat* right) {
-  uint64_t bus_words = 0;
-  return copyHeldRows(0, layout_.height, left, right, &bus_words);
+Status FpgaCamera::copyHeld(cv::Mat* left, cv::Mat* right, uint64_t* bus_words) {
+  uint64_t words = 0;
+  return copyHeldRows(0, layout_.height, left, right, bus_words ? bus_words : &words);
 }
 
 Status FpgaCamera::copyHeldRows(int first, int rows, cv::Mat* left, cv::Mat* right, uint64_t* bus_words) {

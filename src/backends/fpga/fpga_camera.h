@@ -86,10 +86,10 @@ class FpgaCamera {
   // the SRAM no longer holds as written); releaseHeld() gives the buffer back. holdPair()
   // releases a pair still held.
   Status holdPair(double timeout_s, CameraPair* pair, FramePair* frames);
-  Status copyHeld(cv::Mat* left, cv::Mat* right);
+  Status copyHeld(cv::Mat* left, cv::Mat* right, uint64_t* bus_words = nullptr);
   // Rows [first, first + rows) of both held frames (clamped to the frame) into the same rows
   // of `left` and `right` (made width x height if they are not), checked as copyHeld() does;
-  // the 16-bit CPU bus words it took in `bus_words`.
+  // the 16-bit CPU bus words it took added to `bus_words` (copyHeld() too, when given).
   Status copyHeldRows(int first, int rows, cv::Mat* left, cv::Mat* right, uint64_t* bus_words);
   Status releaseHeld();
   bool holding() const { return held_buffer_ >= 0; }

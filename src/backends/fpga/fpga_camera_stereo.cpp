@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "embedded_stereo/core/disparity.h"
-#include "pixel_words.h"
 
 namespace embedded_stereo {
 namespace fpga {
@@ -20,7 +19,6 @@ Status FpgaCameraStereo::open(const CameraStereoSettings& settings, const Matche
   }
   settings_ = settings;
   options_ = options;
-  checks_ = checks;
   compact_ = compactChecksOf(checks);
   Status s = filter_.setOptions(checks);
   if (s.ok()) s = fallback_.configure(options, filter_.evidenceRequest());
@@ -30,7 +28,7 @@ Status FpgaCameraStereo::open(const CameraStereoSettings& settings, const Matche
   if (s.ok()) s = camera_.configure(settings.width, settings.height);
   if (s.ok() && planBandsInPlace(settings.width, settings.height, options.window_size,
                                  options.prefilter == Prefilter::kSobelX, result::kCompactWords,
-                                 camera_.layout().base)
+                                 camera_.layout().base, driver_.hasOverlap())
                     .empty()) {
     s = Status::Error("no band of " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
                       " fits beside the frame buffers");
@@ -82,12 +80,11 @@ Status FpgaCameraStereo::next(double timeout_s, bool with_images, CameraStereoFr
                                                   &reason, &f->report);
   bool images_read = false;
   if (fault == DeviceFault::kNone && with_images) {
-    s = camera_.copyHeld(&f->left, &f->right);
+    s = camera_.copyHeld(&f->left, &f->right, &f->report.bus_words);
     if (!s.ok()) {
       reason = s.message();
       fault = DeviceFault::kInputChecksum;
     }
-    f->report.bus_words += 2ull * settings_.height * (rowWords(settings_.width) + camera::kLineChecksumWords);
     images_read = f->images = s.ok();
     if (images_read) ++counters_.images_read;
   }

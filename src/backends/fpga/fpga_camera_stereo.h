@@ -82,7 +82,6 @@ class FpgaCameraStereo {
 
   CameraStereoSettings settings_;
   MatcherOptions options_;
-  ConfidenceOptions checks_;
   CompactChecks compact_;
   FpgaCamera camera_;
   FpgaDriver driver_;

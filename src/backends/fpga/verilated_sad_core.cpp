@@ -87,30 +87,22 @@ template <class Top>
 bool BasicVerilatedSadCore<Top>::interrupt() const { return top_->irq; }
 
 template <class Top>
-uint64_t BasicVerilatedSadCore<Top>::runWhileBusy(uint64_t max_cycles) {
-  uint64_t n = 0;
-  // The core's busy line, not the interrupt (IRQ_ENABLE may be clear).
-  while (n < max_cycles && top_->busy) {
-    tick();
-    ++n;
-  }
-  return n;
-}
-
-template <class Top>
 uint64_t BasicVerilatedSadCore<Top>::runWhileBusy(uint64_t max_cycles, HostReads* reads) {
-  reads->got.clear();
-  reads->last_cycle = 0;
+  if (reads) {
+    reads->got.clear();
+    reads->last_cycle = 0;
+  }
   uint64_t n = 0, next_access = 0;
   int phase = 0;
   bool waiting = false;  // an access issued, its answer not yet in
+  // The core's busy line, not the interrupt (IRQ_ENABLE may be clear).
   while (n < max_cycles && top_->busy) {
-    if (waiting && memory_.hostAnswered()) {
+    if (reads && waiting && memory_.hostAnswered()) {
       reads->got.push_back(memory_.takeHostAnswer());
       waiting = false;
       if (reads->got.size() == reads->words) reads->last_cycle = n;
     }
-    if (!waiting && reads->got.size() < reads->words && n >= next_access) {
+    if (reads && !waiting && reads->got.size() < reads->words && n >= next_access) {
       memory_.hostRead(reads->first + static_cast<uint32_t>(reads->got.size()));
       waiting = true;
       next_access = n + busAccessCycles(&phase);

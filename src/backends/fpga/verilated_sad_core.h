@@ -35,9 +35,6 @@ class BasicVerilatedSadCore {
   uint16_t busRead(uint32_t offset);
   // The interrupt line.
   bool interrupt() const;
-  // Clocks the core until STATUS.BUSY clears or `max_cycles` pass; the cycles clocked.
-  uint64_t runWhileBusy(uint64_t max_cycles);
-
   // The host reading SRAM words over the CPU bus meanwhile (the overlap: the last band's
   // results while the core runs the next): a word an access of cpu_bus_word_ns at most, each
   // access waiting for its answer from the SRAM controller (which serves the core first).
@@ -46,8 +43,9 @@ class BasicVerilatedSadCore {
     std::vector<uint16_t> got;      // what the host read
     uint64_t last_cycle = 0;        // the cycle of the run the last word came in (0: not all came)
   };
-  // runWhileBusy() with `reads` going on; the cycles clocked.
-  uint64_t runWhileBusy(uint64_t max_cycles, HostReads* reads);
+  // Clocks the core until STATUS.BUSY clears or `max_cycles` pass, with `reads` (if any) going
+  // on meanwhile; the cycles clocked.
+  uint64_t runWhileBusy(uint64_t max_cycles, HostReads* reads = nullptr);
 
  private:
   void tick();  // one logic clock cycle

@@ -71,6 +71,11 @@ class FpgaStereoNodelet : public nodelet::Nodelet {
   void onInit() override;
   void matchingCb(DisparityConfig& config, uint32_t level);
   void confidenceCb(ConfidenceFilterConfig& config, uint32_t level);
+  // The refusal rule of ConfigGuard for either set: accepted options go to `into` and the
+  // device is reopened with them.
+  template <typename Config, typename Options>
+  void accept(Config* config, const Status& status, const std::string& what, ConfigGuard<Config>* guard,
+              const Options& options, Options* into);
   void wake();
   bool wanted() const;
   bool imagesWanted() const;
@@ -177,15 +182,7 @@ void FpgaStereoNodelet::onInit() {
 void FpgaStereoNodelet::matchingCb(DisparityConfig& config, uint32_t /*level*/) {
   MatcherOptions options;
   const Status status = toMatcherOptions(config, &options);
-  std::lock_guard<std::mutex> lock(options_mutex_);
-  const std::string refused = matching_guard_.update(&config, status, "matching parameters");
-  if (!refused.empty()) {
-    NODELET_ERROR("fpga_stereo: %s", refused.c_str());
-    return;
-  }
-  options_ = options;
-  reconfigured_ = true;
-  wake();
+  accept(&config, status, "matching parameters", &matching_guard_, options, &options_);
 }
 
 void FpgaStereoNodelet::confidenceCb(ConfidenceFilterConfig& config, uint32_t /*level*/) {
@@ -195,13 +192,19 @@ void FpgaStereoNodelet::confidenceCb(ConfidenceFilterConfig& config, uint32_t /*
     status = Status::Error("the device runs the left-right, uniqueness and cost threshold checks only (no texture, "
                            "second-best, multi-window or speckle check, no min_confidence, fill invalidate)");
   }
+  accept(&config, status, "confidence parameters", &confidence_guard_, checks, &checks_);
+}
+
+template <typename Config, typename Options>
+void FpgaStereoNodelet::accept(Config* config, const Status& status, const std::string& what,
+                               ConfigGuard<Config>* guard, const Options& options, Options* into) {
   std::lock_guard<std::mutex> lock(options_mutex_);
-  const std::string refused = confidence_guard_.update(&config, status, "confidence parameters");
+  const std::string refused = guard->update(config, status, what);
   if (!refused.empty()) {
     NODELET_ERROR("fpga_stereo: %s", refused.c_str());
     return;
   }
-  checks_ = checks;
+  *into = options;
   reconfigured_ = true;
   wake();
 }
