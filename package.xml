@@ -38,9 +38,11 @@
   <build_depend>message_generation</build_depend>
   <!-- hw/generate_interface.py: the FPGA interface from hw/registers.yaml -->
   <build_depend>python3-yaml</build_depend>
-  <!-- the RTL core (hw/rtl): Verilated into the FPGA backend at build time; yosys for hw/synth.sh -->
+  <!-- the RTL core (hw/rtl): Verilated into the FPGA backend at build time; yosys for hw/synth.sh,
+       nextpnr-ice40 for hw/pnr.sh -->
   <build_depend>verilator</build_depend>
   <test_depend>yosys</test_depend>
+  <test_depend>nextpnr-ice40</test_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rostopic</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

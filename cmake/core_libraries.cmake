@@ -83,7 +83,21 @@ add_custom_command(
           -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator_modern.log
   DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG} ${PROJECT_SOURCE_DIR}/hw/registers.yaml
   COMMENT "Verilating hw/rtl/stereo_sad_core.v with ${MODERN_PART_LANES} lanes (the modern part)")
-add_custom_target(embedded_stereo_verilated DEPENDS ${VERILATED_LIBRARY} ${VERILATED_MODERN_LIBRARY})
+# The device's configuration for a part without multipliers (MULTIPLIERS 0: an iCE40; its
+# products by shift and add, the uniqueness product over three stages), Verilated beside it for
+# its co-simulation: the logic hw/pnr.sh places and routes is the logic these tests check.
+set(VERILATED_NO_MULTIPLIERS_DIR ${EMBEDDED_STEREO_GENERATED_DIR}/verilated_no_multipliers)
+set(VERILATED_NO_MULTIPLIERS_LIBRARY ${VERILATED_NO_MULTIPLIERS_DIR}/Vstereo_sad_core_no_multipliers__ALL.a)
+add_custom_command(
+  OUTPUT ${VERILATED_NO_MULTIPLIERS_LIBRARY} ${VERILATED_NO_MULTIPLIERS_DIR}/Vstereo_sad_core_no_multipliers.h
+  COMMAND ${CMAKE_COMMAND} -E remove_directory ${VERILATED_NO_MULTIPLIERS_DIR}
+  COMMAND /usr/bin/verilator --cc --build -j 2 -O3 -Wall --top-module stereo_sad_core -GMULTIPLIERS=0
+          --prefix Vstereo_sad_core_no_multipliers --Mdir ${VERILATED_NO_MULTIPLIERS_DIR} -I${PROJECT_SOURCE_DIR}/hw/rtl
+          -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator_no_multipliers.log
+  DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG}
+  COMMENT "Verilating hw/rtl/stereo_sad_core.v without multipliers (an iCE40's configuration)")
+add_custom_target(embedded_stereo_verilated DEPENDS ${VERILATED_LIBRARY} ${VERILATED_MODERN_LIBRARY}
+                  ${VERILATED_NO_MULTIPLIERS_LIBRARY})
 add_dependencies(embedded_stereo_verilated embedded_stereo_fpga_interface)
 
 # Backends: the interface, the CPU backend and the FPGA backend with its driver, links and
@@ -96,10 +110,10 @@ set_source_files_properties(${VERILATOR_RUNTIME} PROPERTIES COMPILE_FLAGS "-w -f
 add_library(embedded_stereo_backends ${BACKEND_SOURCES} ${VERILATOR_RUNTIME})
 add_dependencies(embedded_stereo_backends embedded_stereo_fpga_interface embedded_stereo_verilated)
 target_include_directories(embedded_stereo_backends PUBLIC ${EMBEDDED_STEREO_GENERATED_DIR}/include)
-target_include_directories(embedded_stereo_backends PRIVATE ${VERILATED_DIR} ${VERILATED_MODERN_DIR}
+target_include_directories(embedded_stereo_backends PRIVATE ${VERILATED_DIR} ${VERILATED_MODERN_DIR} ${VERILATED_NO_MULTIPLIERS_DIR}
                            ${VERILATOR_ROOT}/include ${VERILATOR_ROOT}/include/vltstd)
 find_package(Threads REQUIRED)
-target_link_libraries(embedded_stereo_backends embedded_stereo_core rt ${VERILATED_LIBRARY} ${VERILATED_MODERN_LIBRARY}
+target_link_libraries(embedded_stereo_backends embedded_stereo_core rt ${VERILATED_LIBRARY} ${VERILATED_MODERN_LIBRARY} ${VERILATED_NO_MULTIPLIERS_LIBRARY}
                       Threads::Threads)
 # Float results are the same bytes on every CPU (test/backends/cross_architecture_digest_test):
 # GCC fuses a * b + c into one FMA instruction (-ffp-contract=fast, one rounding instead of two)

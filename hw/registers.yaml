@@ -49,7 +49,7 @@ timing:
   sram_clock_hz: 80000000      # MEMCLK, highest stable setting of the first PCB (thesis Table 2-4)
   sram_batch: 12               # requests batched per read/write switch (thesis eq. 2.1, Table 2-2)
   cpu_bus_word_ns: 37          # one 16-bit CPU bus access, four PXA255 memory clocks (thesis 2.4.2)
-  start_cycles: 5              # START to the first sweep: register read-in and the band checks
+  start_cycles: 20             # START to the first sweep: register read-in, the band checks (their products a bit a cycle)
   sweep_overhead_cycles: 8     # per sweep beyond a cycle a column: first SRAM answer, the column past the edge
   pass_overhead_cycles: 18     # per pass beyond a cycle a column: shift-register fill, lanes, selector chain, right-view tree
   write_overhead_cycles: 3     # per result row beyond the SRAM's words: pipeline and phase change

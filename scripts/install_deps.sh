@@ -25,8 +25,9 @@ PACKAGES=(
   libgtest-dev google-mock libbenchmark-dev libstd-srvs-dev
   # objdump, for the SIMD isolation test (build-essential brings it too)
   binutils
-  # the RTL SAD core: Verilator (co-simulation, built into the FPGA backend), yosys (hw/synth.sh)
-  verilator yosys
+  # the RTL SAD core: Verilator (co-simulation, built into the FPGA backend), yosys (hw/synth.sh),
+  # nextpnr-ice40 (hw/pnr.sh: place and route on an iCE40, a measured Fmax)
+  verilator yosys nextpnr-ice40
   # demo: the Aloe pair, plots, a virtual display for screenshots
   opencv-doc python3-matplotlib python3-numpy xvfb
   # tests: depth_image_proc's point_cloud_xyz on our depth (synthetic_verged rostest); rviz

@@ -1,6 +1,8 @@
 // Why the core refuses a run (ES_ERROR_NONE when it can run): the checks of
 // src/backends/fpga/sad_core_model.cpp's checkBand, in its order, on the registers latched at
-// START. Two cycles: the products (input and result words) are registered first.
+// START. `start` the cycle after the registers are latched; `code` holds the answer 18 cycles
+// after it: the products (input and result words) in 16 (run_product), then the comparisons,
+// registered.
 `default_nettype none
 module band_check #(
   parameter integer MAX_WIDTH = 640,
@@ -9,9 +11,11 @@ module band_check #(
   parameter integer MAX_RANGE = 128,
   parameter integer MIN_MIN_DISPARITY = -128,
   parameter integer MAX_MAX_DISPARITY = 255,
-  parameter integer SRAM_WORDS = 524288
+  parameter integer SRAM_WORDS = 524288,
+  parameter integer MULTIPLIER = 1       // the part has multipliers (run_product)
 ) (
   input  wire        clk,
+  input  wire        start,
   input  wire [15:0] width, height, stride, window, min_disparity, range, prefilter,
   input  wire [15:0] prefilter_cap, output_first_row, output_rows, result_words,
   input  wire [15:0] checks, lr_max_diff, uniqueness_ratio,
@@ -28,13 +32,13 @@ module band_check #(
   localparam [15:0] WORDS_ALL = ES_RESULT_WORDS, WORDS_FEW = ES_RESULT_WORDS_WITHOUT_NEIGHBOUR_COSTS;
   localparam [34:0] SRAM35 = SRAM_WORDS;
   /* verilator lint_on WIDTH */
-  // Stage 1: the sizes of the buffers.
-  reg [31:0] input_words;
-  reg [31:0] row_pixels;
-  always @(posedge clk) begin
-    input_words <= stride * height;
-    row_pixels <= output_rows * width;
-  end
+  // The sizes of the buffers, 16 cycles after start.
+  wire [31:0] input_words;
+  wire [31:0] row_pixels;
+  run_product #(.WIDTH(16), .MULTIPLIER(MULTIPLIER)) input_size (
+    .clk(clk), .start(start), .a(stride), .b(height), .product(input_words));
+  run_product #(.WIDTH(16), .MULTIPLIER(MULTIPLIER)) result_size (
+    .clk(clk), .start(start), .a(output_rows), .b(width), .product(row_pixels));
   wire [34:0] result_words_total = result_words == 16'd6 ? {3'd0, row_pixels} * 35'd6
                                  : result_words == 16'd1 ? {3'd0, row_pixels} : {1'b0, row_pixels, 2'b00};
 

@@ -26,6 +26,8 @@ module selector_stage (
   wire [15:0] cost_plus = state_in[79:64];
   wire [15:0] last = state_in[95:80];
 
+  // the cost's index is the one after the best's (both conditions below ask it)
+  wire next_to_best = best1 + 8'd1 == index1;
   reg [7:0]  n_best1, n_second1;
   reg [15:0] n_best_cost, n_second_cost, n_cost_minus, n_cost_plus, n_last;
   always @* begin
@@ -39,7 +41,7 @@ module selector_stage (
     if (feed) begin
       if (cost != NONE && (best1 == 8'd0 || cost < best_cost)) begin
         if (best1 != 8'd0) begin
-          if (best1 == index1 - 8'd1) begin
+          if (next_to_best) begin
             // the new best is next to the old one: the old best is excluded, best - 1 competes
             if (cost_minus != NONE && (second1 == 8'd0 || cost_minus < second_cost ||
                                        (cost_minus == second_cost && best1 <= second1))) begin
@@ -55,7 +57,7 @@ module selector_stage (
         n_best1 = index1;
         n_best_cost = cost;
         n_cost_plus = NONE;
-      end else if (best1 != 8'd0 && index1 == best1 + 8'd1) begin
+      end else if (best1 != 8'd0 && next_to_best) begin
         n_cost_plus = cost;
       end else if (best1 != 8'd0 && cost != NONE && (second1 == 8'd0 || cost < second_cost)) begin
         n_second1 = index1;

@@ -5,21 +5,24 @@
 // Ports: the device's 16-bit CPU bus (word offsets of its 64 KB region), the interrupt, and
 // the SRAM controller's ports (reads: a word a cycle, in order; writes: one or two adjacent
 // words a cycle). A run of one band goes through these phases, one after the other:
-//   check   -> the registers latched at START, checked as the device model does (3 cycles);
+//   check   -> the registers latched at START, checked as the device model does (19 cycles: the
+//              checks' products take 16, a bit a cycle on a part without multipliers,
+//              MULTIPLIERS 0, and the same wait on one with them);
 //   sweep   -> one input row of both images read from SRAM (two pixels a word, each image's words
-//              through a Fletcher-32 unit of its own: INPUT_CHECKSUM_*) and shifted into
+//              into a Fletcher-32 sum of its own, fletcher32_pair: INPUT_CHECKSUM_*) and shifted into
 //              the line buffers, a column a cycle: the x-Sobel (or the pixels as they are) of the
 //              row before it joins the `window` filtered rows, the two raw rows move along;
 //              window + 2 sweeps fill the buffers, one more precedes every further result row;
 //   pass    -> per result row, ceil(RANGE / LANES) sweeps of the line buffers: LANES SAD lanes
-//              cost LANES disparities of a column a cycle (column sums over the window rows, then
-//              the window sum as a running sum along the row, thesis eq. 5.2), the selector chain
-//              takes each pixel's costs in disparity order (a stage a lane), the right-view tree
-//              takes the costs of one right column a cycle; their states wait in block RAM
-//              between passes;
+//              (sad_lane) cost LANES disparities of a column a cycle (column sums over the window
+//              rows, then the window sum as a running sum along the row, thesis eq. 5.2), the
+//              selector chain (selector_chain) takes each pixel's costs in disparity order (a
+//              stage a lane), the right-view tree (right_view_tree) takes the costs of one right
+//              column a cycle; their states wait in block RAM between passes;
 //   write   -> the row's RESULT_WORDS planes from those block RAMs to SRAM in address order, two
 //              words a cycle as fast as the SRAM takes them, through the Fletcher-32 unit; word 1
-//              carries the minimum-SAD flags (the best cost against COST_LOW and COST_HIGH).
+//              carries the minimum-SAD flags (the best cost against COST_LOW and COST_HIGH); in the
+//              compact mode a word a pixel through compact_checks.
 `default_nettype none
 module stereo_sad_core (
   input  wire        clk,
@@ -53,6 +56,7 @@ module stereo_sad_core (
   parameter integer MAX_WIDTH = ES_MAX_WIDTH;
   parameter integer MAX_WINDOW = ES_MAX_WINDOW;
   parameter integer LANES = ES_PARALLEL_DISPARITIES;
+  parameter integer MULTIPLIERS = 1;               // the part has multipliers (0: an iCE40)
   localparam integer MAX_RANGE = ES_MAX_RANGE;
   localparam [15:0] NONE = ES_NO_COST;
   localparam integer SLOTS = MAX_WINDOW + 2;       // filtered rows, then the two raw rows
@@ -81,10 +85,11 @@ module stereo_sad_core (
   reg [15:0] w_checks, w_lr_max_diff, w_uniqueness_ratio;
   reg [31:0] w_left, w_right, w_result;
   wire [7:0] check_code;
+  wire       check_start;          // the first cycle of the checks: the latched registers valid
   band_check #(.MAX_WIDTH(MAX_WIDTH), .MAX_WINDOW(MAX_WINDOW), .MAX_RANGE(MAX_RANGE),
-               .SRAM_WORDS(ES_SRAM_WORDS)) band_checker (
-    .clk(clk), .width(w_width), .height(w_height), .stride(w_stride), .window(w_window),
-    .min_disparity(w_min_disparity), .range(w_range), .prefilter(w_prefilter),
+               .SRAM_WORDS(ES_SRAM_WORDS), .MULTIPLIER(MULTIPLIERS)) band_checker (
+    .clk(clk), .start(check_start), .width(w_width), .height(w_height), .stride(w_stride),
+    .window(w_window), .min_disparity(w_min_disparity), .range(w_range), .prefilter(w_prefilter),
     .prefilter_cap(w_cap), .output_first_row(w_first_row), .output_rows(w_rows),
     .result_words(w_result_words), .checks(w_checks), .lr_max_diff(w_lr_max_diff),
     .uniqueness_ratio(w_uniqueness_ratio), .left_base(w_left), .right_base(w_right),
@@ -127,7 +132,7 @@ module stereo_sad_core (
   localparam [2:0] S_IDLE = 3'd0, S_CHECK = 3'd1, S_SWEEP = 3'd2, S_PASS = 3'd3, S_WRITE = 3'd4,
                    S_FLUSH = 3'd5;
   reg [2:0]  phase;
-  reg [1:0]  check_wait;
+  reg [4:0]  check_wait;       // the band check's code is ready at 18
   reg [15:0] sweep_index;      // sweeps done this run
   reg [15:0] row_index;        // result row
   reg [5:0]  pass_index;
@@ -159,15 +164,12 @@ module stereo_sad_core (
   assign read_address = (request_right ? right_row_base : left_row_base) + {9'd0, request_word};
   wire request_taken = requesting && read_ready;
   wire answer = read_valid && discard == 5'd0;
-  // The checksums of what the sweeps read (INPUT_CHECKSUM_LEFT, _RIGHT): each answer through
-  // its image's Fletcher-32 unit as it arrives, in the order read.
+  // The checksums of what the sweeps read (INPUT_CHECKSUM_LEFT, _RIGHT): each answer into its
+  // image's Fletcher-32 sum as it arrives, in the order read.
   wire [31:0] input_left_value, input_right_value;
-  fletcher32_unit input_left_sum (
-    .clk(clk), .clear(phase == S_CHECK), .add(answer && !answer_right), .two(1'b0),
-    .word0(read_data), .word1(16'd0), .value(input_left_value));
-  fletcher32_unit input_right_sum (
-    .clk(clk), .clear(phase == S_CHECK), .add(answer && answer_right), .two(1'b0),
-    .word0(read_data), .word1(16'd0), .value(input_right_value));
+  fletcher32_pair input_sums (
+    .clk(clk), .clear(phase == S_CHECK), .add(answer), .second(answer_right), .word(read_data),
+    .first_value(input_left_value), .second_value(input_right_value));
 
   // ---------------------------------------------------------------- line buffers
   // Column c of each image's line buffer: filtered rows, newest first (slot 0 = the window's
@@ -271,78 +273,20 @@ module stereo_sad_core (
   reg  [LANES-1:0]     lane_searched;         // lane i's index k0 + i < RANGE, set per pass
   integer q;
   always @(posedge clk) for (q = 0; q < LANES; q = q + 1) lane_searched[q] <= {1'b0, lane_base} + q[7:0] < {1'b0, range};
-  wire signed [CB-1:0] window_s = {{(CB-4){1'b0}}, window};
-  reg  [3:0]           history_pointer;       // where column p3_c's sum goes in the lanes' history
-  always @(posedge clk) if (pass_run) history_pointer <= history_pointer + 4'd1;
-  function [4:0] ones16(input [15:0] v);
-    integer k;
-    begin
-      ones16 = 5'd0;
-      for (k = 0; k < 16; k = k + 1) ones16 = ones16 + {4'd0, v[k]};
-    end
-  endfunction
+  // The lanes keep the last HISTORY column sums, more than the widest window (8 up to 7x7).
+  localparam integer HISTORY_BITS = MAX_WINDOW < 8 ? 3 : 4;
+  reg  [HISTORY_BITS-1:0] history_pointer;    // where column p3_c's sum goes in the lanes' history
+  always @(posedge clk) if (pass_run) history_pointer <= history_pointer + 1'b1;
   wire p2_pixel = p2_x >= radius_s && p2_x <= width_s - 1 - radius_s;
 
   generate
     for (g = 0; g < LANES; g = g + 1) begin : lanes
-      localparam [7:0] LANE = g;
-      // column sum: |L - R| over the window's rows, an adder tree
-      wire [FW-1:0] right_rows = shift_right[g * (FW + 1) +: FW];
-      wire          right_valid = shift_right[g * (FW + 1) + FW];
-      // |a - b| = (a - b) ^ s + s with s the sign: the xors go into the adder tree, the signs
-      // are counted beside it (one carry chain a row instead of two).
-      wire [7:0]  diff [0:15];
-      wire [15:0] negative;
-      genvar t;
-      for (t = 0; t < 16; t = t + 1) begin : rows
-        if (t < MAX_WINDOW) begin : used
-          wire [8:0] d = {1'b0, p2_left[t * 8 +: 8]} - {1'b0, right_rows[t * 8 +: 8]};
-          assign diff[t] = d[7:0] ^ {8{d[8]}};
-          assign negative[t] = d[8];
-        end else begin : unused
-          assign diff[t] = 8'd0;
-          assign negative[t] = 1'b0;
-        end
-      end
-      wire [8:0]  sum2 [0:7];
-      wire [9:0]  sum4 [0:3];
-      wire [10:0] sum8 [0:1];
-      for (t = 0; t < 8; t = t + 1) begin : level1
-        assign sum2[t] = {1'b0, diff[2 * t]} + {1'b0, diff[2 * t + 1]};
-      end
-      for (t = 0; t < 4; t = t + 1) begin : level2
-        assign sum4[t] = {1'b0, sum2[2 * t]} + {1'b0, sum2[2 * t + 1]};
-      end
-      for (t = 0; t < 2; t = t + 1) begin : level3
-        assign sum8[t] = {1'b0, sum4[2 * t]} + {1'b0, sum4[2 * t + 1]};
-      end
-      wire [4:0] signs = ones16(negative);
-      wire [11:0] column = (p2_left_in && right_valid) ? {1'b0, sum8[0]} + {1'b0, sum8[1]} + {7'd0, signs} : 12'd0;
-      // the right column x - dmin - k0 - i must lie in [r, W-1-r]: against the lane's offset i
-      wire candidate = p2_pixel && right_low >= $signed({4'd0, LANE}) &&
-                       right_high + $signed({4'd0, LANE}) >= 0 && lane_searched[g];
-      // window sum: the column entering minus the one leaving `window` columns before
-      reg  [11:0] p3_column;
-      reg         p3_candidate;
-      reg  [15:0] window_sum;
-      reg  [15:0] cost;
-      // the last 16 column sums (distributed RAM): the one leaving is `window` columns back
-      reg  [11:0] history [0:15];
-      wire [11:0] leaving = p3_c >= window_s ? history[history_pointer - window] : 12'd0;
-      wire [15:0] next_sum = window_sum + {4'd0, p3_column} - {4'd0, leaving};
-      always @(posedge clk) begin
-        if (!pass_run) begin  // between passes the lanes hold no cost
-          cost <= NONE;
-          p3_candidate <= 1'b0;
-        end else begin
-          p3_column <= column;
-          p3_candidate <= candidate;
-          history[history_pointer] <= p3_column;
-          window_sum <= p3_c < 0 ? 16'd0 : next_sum;
-          cost <= p3_candidate && p3_c >= 0 ? next_sum : NONE;
-        end
-      end
-      assign p4_cost[g * 16 +: 16] = cost;
+      sad_lane #(.MAX_WINDOW(MAX_WINDOW), .LANE(g), .HISTORY_BITS(HISTORY_BITS), .CB(CB)) lane (
+        .clk(clk), .run(pass_run), .left_rows(p2_left), .left_in(p2_left_in),
+        .right_rows(shift_right[g * (FW + 1) +: FW]), .right_valid(shift_right[g * (FW + 1) + FW]),
+        .pixel(p2_pixel), .right_low(right_low), .right_high(right_high), .searched(lane_searched[g]),
+        .column(p3_c), .window(window), .history_pointer(history_pointer),
+        .cost(p4_cost[g * 16 +: 16]));
     end
   endgenerate
 
@@ -377,86 +321,32 @@ module stereo_sad_core (
     end
   end
 
-  // Selector chain: stage i takes lane i's cost i cycles after lane 0's.
+  // Selector chain (selector_chain.v): the pixel's stored state in, its state after the
+  // pass's LANES disparities out.
   wire [95:0] state_q_even, state_q_odd;
-  wire [96*(LANES+1)-1:0] chain_state;
-  wire [11*(LANES+1)-1:0] chain_x;
-  wire [LANES:0]          chain_valid;
   reg first_pass;                        // pass_index == 0, registered off the selector's path
   always @(posedge clk) first_pass <= pass_index == 6'd0;
-  assign chain_state[95:0] = first_pass ? INITIAL_STATE : (p4_x[0] ? state_q_odd : state_q_even);
-  assign chain_x[10:0] = p4_x;
-  assign chain_valid[0] = p4_pixel;
-  generate
-    for (g = 0; g < LANES; g = g + 1) begin : chain
-      localparam [7:0] LANE = g;
-      wire [15:0] cost_now;
-      if (g == 0) begin : now
-        assign cost_now = p4_cost[15:0];
-      end else begin : later
-        reg [16*g-1:0] delayed;   // a shift register of g costs
-        if (g == 1) begin : one
-          always @(posedge clk) delayed <= p4_cost[g * 16 +: 16];
-        end else begin : several
-          always @(posedge clk) delayed <= {delayed[16*(g-1)-1:0], p4_cost[g * 16 +: 16]};
-        end
-        assign cost_now = delayed[16*g-1 -: 16];
-      end
-      selector_stage stage (
-        .clk(clk), .feed(lane_searched[g]), .index1({1'b0, lane_base} + LANE + 8'd1),
-        .cost(cost_now), .state_in(chain_state[96 * g +: 96]), .x_in(chain_x[11 * g +: 11]),
-        .valid_in(chain_valid[g]), .state_out(chain_state[96 * (g + 1) +: 96]),
-        .x_out(chain_x[11 * (g + 1) +: 11]), .valid_out(chain_valid[g + 1]));
-    end
-  endgenerate
-  wire [95:0] chain_out = chain_state[96 * LANES +: 96];
+  wire [95:0] chain_out;
   /* verilator lint_off UNUSEDSIGNAL */
-  wire [10:0] chain_out_x = chain_x[11 * LANES +: 11];
+  wire [10:0] chain_out_x;
   /* verilator lint_on UNUSEDSIGNAL */
-  wire        chain_out_valid = chain_valid[LANES];
+  wire        chain_out_valid;
+  selector_chain #(.LANES(LANES)) selectors (
+    .clk(clk), .costs(p4_cost), .searched(lane_searched), .lane_base(lane_base),
+    .state_in(first_pass ? INITIAL_STATE : (p4_x[0] ? state_q_odd : state_q_even)),
+    .x_in(p4_x), .valid_in(p4_pixel), .state_out(chain_out), .x_out(chain_out_x),
+    .valid_out(chain_out_valid));
 
-  // Right view: lane i's cost 15 - i cycles late, so that all lanes hold right column
-  // xr = x - 15 - dmin - k0 together; a tree keeps the smallest cost, on ties the lane first.
-  wire [24*LANES-1:0] right_leaf;                // lane i: {cost, i}
-  generate
-    for (g = 0; g < LANES; g = g + 1) begin : right_delay
-      localparam [7:0] LANE = g;
-      localparam integer LATE = LANES - 1 - g;
-      if (LATE == 0) begin : now
-        assign right_leaf[24 * g +: 24] = {p4_cost[g * 16 +: 16], LANE};
-      end else begin : late
-        reg [16*LATE-1:0] delayed;
-        if (LATE == 1) begin : one
-          always @(posedge clk) delayed <= p4_cost[g * 16 +: 16];
-        end else begin : several
-          always @(posedge clk) delayed <= {delayed[16*(LATE-1)-1:0], p4_cost[g * 16 +: 16]};
-        end
-        assign right_leaf[24 * g +: 24] = {delayed[16*LATE-1 -: 16], LANE};
-      end
-    end
-  endgenerate
-  function [23:0] smaller(input [23:0] a, input [23:0] b);
-    smaller = b[23:8] < a[23:8] ? b : a;
-  endfunction
-  // A pipelined tree of LEVELS = log2(LANES) levels, a register after each; node j of level l
-  // keeps the smaller of nodes 2j and 2j+1 of level l-1 (level 0: the leaves).
+  // Right view (right_view_tree.v): the smallest cost of right column rx over the pass's lanes.
   localparam integer LEVELS = LANE_BITS;
-  reg  [24*LANES-1:0] tree [1:LEVELS];
-  reg  signed [CB-1:0] right_x [0:LEVELS-1];
-  integer i, l;
-  always @(posedge clk) begin
-    for (i = 0; i < LANES / 2; i = i + 1) tree[1][24 * i +: 24] <= smaller(right_leaf[48 * i +: 24], right_leaf[48 * i + 24 +: 24]);
-    for (l = 2; l <= LEVELS; l = l + 1)
-      for (i = 0; i < (LANES >> l); i = i + 1) tree[l][24 * i +: 24] <= smaller(tree[l - 1][48 * i +: 24], tree[l - 1][48 * i + 24 +: 24]);
-    right_x[0] <= p4_xs - SKEW_S - dmin - $signed({5'd0, lane_base});
-    for (l = 1; l < LEVELS; l = l + 1) right_x[l] <= right_x[l - 1];
-  end
-  wire [23:0] tree_root = tree[LEVELS][23:0];
-  // right_x[LEVELS-1] is the column of the root; its stored state is read the cycle before.
+  wire [23:0] tree_root;
+  wire signed [CB-1:0] rx;
   /* verilator lint_off UNUSEDSIGNAL */
-  wire signed [CB-1:0] rx_read = right_x[LEVELS - 2];
+  wire signed [CB-1:0] rx_read;          // rx the cycle before: its stored state is read then
   /* verilator lint_on UNUSEDSIGNAL */
-  wire signed [CB-1:0] rx = right_x[LEVELS - 1];
+  right_view_tree #(.LANES(LANES), .CB(CB)) right_view (
+    .clk(clk), .costs(p4_cost), .x(p4_xs), .dmin(dmin), .lane_base(lane_base), .root(tree_root),
+    .column(rx), .column_read(rx_read));
   wire [23:0] right_q_even, right_q_odd;
   wire [23:0] right_stored = rx[0] ? right_q_odd : right_q_even;
   wire right_better = tree_root[23:8] < right_stored[23:8];
@@ -553,11 +443,11 @@ module stereo_sad_core (
 
   // ---------------------------------------------------------------- compact writer
   // RESULT_WORDS 1: a pixel a cycle through k1 (its selector state read), k2 (the right view at
-  // x - d read; the checks of CHECKS and the subpixel quotient's operands), k3..k5 (the
-  // quotient floor((2|num| + den) / (2 den)), saturated at 8, a bit a stage) to one word.
+  // x - d read), then compact_checks (the checks of CHECKS, the subpixel quotient
+  // floor((2|num| + den) / (2 den)) saturated at 8, a bit a stage) to one word at k5.
   wire        compact = result_words == 3'd1;
   reg  [10:0] cw_x;                          // next pixel whose state is read
-  reg         k1_valid, k2_valid, k3_valid, k4_valid, k5_valid;
+  reg         k1_valid, k2_valid;
   reg  [10:0] k1_x;
   wire [95:0] k1_state = k1_x[0] ? state_q_odd : state_q_even;
   wire [7:0]  k1_best1 = k1_state[7:0];
@@ -574,37 +464,17 @@ module stereo_sad_core (
   /* verilator lint_off UNUSEDSIGNAL */
   wire [23:0] k2_view = k2_xr_odd ? right_q_odd : right_q_even;   // {cost (unused here), index1}
   /* verilator lint_on UNUSEDSIGNAL */
-  wire [7:0]  k2_best1 = k2_state[7:0], k2_second1 = k2_state[15:8], k2_view1 = k2_view[7:0];
-  wire [15:0] k2_cost = k2_state[31:16], k2_second_cost = k2_state[47:32];
-  wire [15:0] k2_minus = k2_state[63:48], k2_plus = k2_state[79:64];
-  wire signed [8:0] k2_lr = $signed({1'b0, k2_view1}) - $signed({1'b0, k2_best1});
-  wire [8:0]  k2_lr_abs = k2_lr < 0 ? -k2_lr : k2_lr;
-  wire        k2_lr_fail = w_checks[ES_CHECKS_LEFT_RIGHT_BIT] &&
-                           (k2_view1 == 8'd0 || {7'd0, k2_lr_abs} > w_lr_max_diff);
-  wire [15:0] k2_factor = 16'd4096 + w_uniqueness_ratio;  // at most 45056
-  wire [31:0] k2_scaled_best = k2_cost * k2_factor;
-  wire        k2_unique_fail = w_checks[ES_CHECKS_UNIQUENESS_BIT] && k2_second1 != 8'd0 &&
-                               {4'd0, k2_second_cost, 12'd0} < k2_scaled_best;
-  wire        k2_cost_fail = w_checks[ES_CHECKS_COST_THRESHOLDS_BIT] &&
-                             (k2_cost < w_cost_low || k2_cost > w_cost_high);
-  wire [1:0]  method = w_checks[ES_CHECKS_SUBPIXEL_BIT +: 2];
-  // The neighbours' costs are at least the best's (it is their minimum): the operands are
-  // unsigned, den = 2 (max(cm, cp) - c) (equiangular) or 2 (cm + cp - 2c) (parabola), below
-  // 2^18; num = 16 (cm - cp), |num| below 2^20; the dividend 2 |num| + den below 2^22.
-  wire        k2_minus_larger = k2_minus > k2_plus;
-  wire [17:0] k2_den = method == 2'd1 ? {1'b0, (k2_minus_larger ? k2_minus : k2_plus) - k2_cost, 1'b0}
-                                      : {({1'b0, k2_minus} + {1'b0, k2_plus} - {k2_cost, 1'b0}), 1'b0};
-  wire [15:0] k2_step = k2_minus_larger ? k2_minus - k2_plus : k2_plus - k2_minus;   // |cm - cp|
-  wire        k2_refine = method != 2'd0 && k2_minus != NONE && k2_plus != NONE && k2_den != 18'd0;
-  reg         k3_ok, k4_ok, k5_ok, k3_refine, k4_refine, k5_refine, k3_negative, k4_negative, k5_negative;
-  reg  signed [15:0] k3_base, k4_base, k5_base;
-  reg  [22:0] k3_n, k4_n, k5_n;              // the dividend left
-  reg  [18:0] k3_d2, k4_d2, k5_d2;           // 2 den
-  reg  [3:0]  k4_q, k5_q;
-  wire [3:0]  k5_quotient = k5_q + (k5_n >= {4'd0, k5_d2} && k5_q != 4'd8 ? 4'd1 : 4'd0);
-  wire signed [15:0] k5_offset = k5_refine ? (k5_negative ? -$signed({12'd0, k5_quotient}) : $signed({12'd0, k5_quotient})) : 16'sd0;
-  wire [15:0] k5_word = k5_ok ? k5_base + k5_offset : ES_COMPACT_INVALID;
-  wire        compact_busy = k1_valid || k2_valid || k3_valid || k4_valid || k5_valid;
+  // k2 .. k5: the checks of CHECKS and the subpixel quotient (compact_checks.v)
+  localparam integer COST_BITS = $clog2(MAX_WINDOW * MAX_WINDOW * 255 + 1);
+  wire        checked_valid, checks_busy;
+  wire [15:0] checked_word;
+  compact_checks #(.CB(CB), .COST_BITS(COST_BITS), .MULTIPLIER(MULTIPLIERS)) pixel_checks (
+    .clk(clk), .clear(phase_start && !do_reset && !do_start), .enable(writer_enable && compact),
+    .valid(k2_valid), .state(k2_state[79:0]), .has_best(k2_has_best), .d(k2_d), .view1(k2_view[7:0]),
+    .checks(w_checks), .lr_max_diff(w_lr_max_diff), .uniqueness_ratio(w_uniqueness_ratio),
+    .cost_low(w_cost_low), .cost_high(w_cost_high), .valid_out(checked_valid), .word(checked_word),
+    .busy(checks_busy));
+  wire        compact_busy = k1_valid || k2_valid || checks_busy;
 
   // ---------------------------------------------------------------- RAM ports by phase
   always @* begin
@@ -665,11 +535,21 @@ module stereo_sad_core (
   end
 
   // ---------------------------------------------------------------- sequencing
-  wire signed [17:0] source_signed = $signed({2'b00, w_first_row}) - $signed({15'd0, radius}) - 18'sd1 +
-                                     $signed({2'b00, sweep_index});
-  wire [15:0] source_clamped = source_signed < 0 ? 16'd0
-                             : source_signed > $signed({2'b00, w_height}) - 18'sd1 ? w_height - 16'd1
-                             : source_signed[15:0];
+  // Sweep s reads source row clamp(first_row - radius - 1 + s, 0, height - 1) at offset row x
+  // stride: the first offset is a product during the checks (run_product); each sweep adds a stride
+  // while its row lies inside the image (the first row's u0 is at least -1: first_row >= radius).
+  assign check_start = phase == S_CHECK && check_wait == 5'd0;
+  wire signed [17:0] first_source = $signed({2'b00, w_first_row}) - $signed({15'd0, radius}) - 18'sd1;
+  wire [15:0] first_source_row = first_source < 0 ? 16'd0 : first_source[15:0];
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire [31:0] first_source_offset;
+  /* verilator lint_on UNUSEDSIGNAL */
+  run_product #(.WIDTH(16), .MULTIPLIER(MULTIPLIERS)) first_source_product (
+    .clk(clk), .start(check_start), .a(first_source_row), .b(w_stride), .product(first_source_offset));
+  reg  signed [17:0] source_row;           // first_row - radius - 1 + sweep_index, unclamped
+  reg  [18:0] source_offset;               // its clamped row x stride (modulo the SRAM's words)
+  wire signed [17:0] next_source_row = source_row + 18'sd1;
+  wire next_source_inside = next_source_row >= 18'sd1 && next_source_row <= $signed({2'b00, w_height}) - 18'sd1;
   wire last_row = row_index == w_rows - 16'd1;
 
   always @(posedge clk) begin
@@ -747,7 +627,7 @@ module stereo_sad_core (
         w_left <= {r_left_hi, r_left_lo}; w_right <= {r_right_hi, r_right_lo};
         w_result <= {r_result_hi, r_result_lo};
         phase <= S_CHECK;
-        check_wait <= 2'd0;
+        check_wait <= 5'd0;
         st_busy <= 1'b1; st_done <= 1'b0; st_error <= 1'b0; st_code <= 8'd0;
         st_irq <= 1'b0;
         r_cycles <= 32'd0;
@@ -756,8 +636,8 @@ module stereo_sad_core (
         phase_start <= 1'b0;
         case (phase)
           S_CHECK: begin
-            check_wait <= check_wait + 2'd1;
-            if (check_wait == 2'd3) begin
+            check_wait <= check_wait + 5'd1;
+            if (check_wait == 5'd18) begin
               if (check_code != ES_ERROR_NONE) begin
                 phase <= S_IDLE;
                 st_busy <= 1'b0; st_error <= 1'b1; st_code <= check_code;
@@ -767,6 +647,8 @@ module stereo_sad_core (
                 phase <= S_SWEEP;
                 phase_start <= 1'b1;
                 sweep_index <= 16'd0;
+                source_row <= first_source;
+                source_offset <= first_source_offset[18:0];
                 row_index <= 16'd0;
                 next_address <= w_result[18:0];
               end
@@ -774,6 +656,8 @@ module stereo_sad_core (
           end
           S_SWEEP: if (sweep_done) begin
             sweep_index <= sweep_index + 16'd1;
+            source_row <= next_source_row;
+            if (next_source_inside) source_offset <= source_offset + {3'd0, w_stride};
             phase_start <= 1'b1;
             if (sweep_index + 16'd1 < fill_sweeps) begin
               phase <= S_SWEEP;
@@ -829,10 +713,10 @@ module stereo_sad_core (
         wr_issued_all <= 1'b0;
         a_valid <= 1'b0;
         cw_x <= 11'd0;
-        k1_valid <= 1'b0; k2_valid <= 1'b0; k3_valid <= 1'b0; k4_valid <= 1'b0; k5_valid <= 1'b0;
+        k1_valid <= 1'b0; k2_valid <= 1'b0;
         out_valid <= 1'b0;
-        left_row_base <= w_left[18:0] + source_clamped * w_stride;
-        right_row_base <= w_right[18:0] + source_clamped * w_stride;
+        left_row_base <= w_left[18:0] + source_offset;
+        right_row_base <= w_right[18:0] + source_offset;
       end
 
       // ---- sweep: requests, answers, ingest
@@ -900,39 +784,11 @@ module stereo_sad_core (
           k2_has_best <= k1_pixel && k1_best1 != 8'd0;
           k2_xr_odd <= k1_xr[0];
           k2_d <= k1_d;
-          // k2: the checks, the quotient's operands, its first bit (8: saturated)
-          k3_valid <= k2_valid;
-          k3_ok <= k2_has_best && !k2_lr_fail && !k2_unique_fail && !k2_cost_fail;
-          k3_refine <= k2_refine;
-          k3_negative <= !k2_minus_larger && k2_minus != k2_plus;  // num = 16 (cm - cp) < 0
-          k3_base <= {k2_d[11:0], 4'd0};  // d x 16
-          k3_n <= {2'd0, k2_step, 5'd0} + {5'd0, k2_den};
-          k3_d2 <= {k2_den, 1'b0};
-          // k3: 8 (saturated) or 4
-          k4_valid <= k3_valid;
-          k4_ok <= k3_ok; k4_refine <= k3_refine; k4_negative <= k3_negative; k4_base <= k3_base;
-          k4_d2 <= k3_d2;
-          if (k3_n >= {1'b0, k3_d2, 3'b000}) begin
-            k4_q <= 4'd8; k4_n <= 23'd0;
-          end else if (k3_n >= {2'd0, k3_d2, 2'b00}) begin
-            k4_q <= 4'd4; k4_n <= k3_n - {2'd0, k3_d2, 2'b00};
-          end else begin
-            k4_q <= 4'd0; k4_n <= k3_n;
-          end
-          // k4: 2
-          k5_valid <= k4_valid;
-          k5_ok <= k4_ok; k5_refine <= k4_refine; k5_negative <= k4_negative; k5_base <= k4_base;
-          k5_d2 <= k4_d2;
-          if (k4_q != 4'd8 && k4_n >= {3'd0, k4_d2, 1'b0}) begin
-            k5_q <= k4_q + 4'd2; k5_n <= k4_n - {3'd0, k4_d2, 1'b0};
-          end else begin
-            k5_q <= k4_q; k5_n <= k4_n;
-          end
-          // k5: 1, and the word goes out
-          out_valid <= k5_valid;
-          if (k5_valid) begin
+          // k2 .. k5 in compact_checks; the word goes out
+          out_valid <= checked_valid;
+          if (checked_valid) begin
             out_two <= 1'b0;
-            out_data <= {16'd0, k5_word};
+            out_data <= {16'd0, checked_word};
             out_address <= next_address;
             next_address <= next_address + 19'd1;
           end

@@ -6,6 +6,7 @@
 // limits as the interface says; its measured cycles within 2 % of the timing model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include <opencv2/imgproc.hpp>
@@ -53,6 +54,30 @@ class RtlCoreOf : public ::testing::Test {
       const uint16_t r = (*rng)() % 4 ? static_cast<uint16_t>((*rng)() & 0x3F3F) : static_cast<uint16_t>((*rng)());
       rtl_sram_[b.left_base + i] = model_sram_[b.left_base + i] = l;
       rtl_sram_[b.right_base + i] = model_sram_[b.right_base + i] = r;
+    }
+    for (uint32_t i = 0; i < b.resultWords() + 16; ++i) rtl_sram_[b.result_base + i] = model_sram_[b.result_base + i] = 0x5A5A;
+  }
+
+  // A textured left image and the right image it makes at disparity `d` (R(x) = L(x + d)) with
+  // noise of a row's own amplitude (1 to 64 grey levels): best costs from near 0 to large,
+  // second-best costs from near the best's to many times it (the uniqueness test's whole range).
+  void fillShifted(const BandRegisters& b, int d, std::mt19937* rng) {
+    const int W = b.width;
+    std::vector<int> left(W);
+    for (int y = 0; y < b.height; ++y) {
+      for (int x = 0; x < W; ++x) left[x] = static_cast<int>((*rng)() % 256);
+      const int noise = 1 << (2 * ((*rng)() % 4));
+      for (int x = 0; x < W; ++x) {
+        const int r = std::clamp(left[std::min(x + d, W - 1)] + static_cast<int>((*rng)() % noise) - noise / 2, 0, 255);
+        const uint32_t word = static_cast<uint32_t>(y) * b.stride + static_cast<uint32_t>(x / 2);
+        const int shift = (x % 2) * 8;
+        for (auto* sram : {&rtl_sram_, &model_sram_}) {
+          uint16_t& l = (*sram)[b.left_base + word];
+          uint16_t& rw = (*sram)[b.right_base + word];
+          l = static_cast<uint16_t>((l & ~(0xFF << shift)) | (left[x] << shift));
+          rw = static_cast<uint16_t>((rw & ~(0xFF << shift)) | (r << shift));
+        }
+      }
     }
     for (uint32_t i = 0; i < b.resultWords() + 16; ++i) rtl_sram_[b.result_base + i] = model_sram_[b.result_base + i] = 0x5A5A;
   }
@@ -195,6 +220,29 @@ class RtlCoreOf : public ::testing::Test {
 };
 using RtlCore = RtlCoreOf<VerilatedSadCore, 0>;
 using ModernRtlCore = RtlCoreOf<ModernVerilatedSadCore, 1>;
+using NoMultiplierRtlCore = RtlCoreOf<NoMultiplierVerilatedSadCore, 0>;
+
+// A full row with every disparity at the largest window, compact, with the checks on.
+BandRegisters fullRowBand() {
+  BandRegisters wide;
+  wide.width = 640;
+  wide.height = 12;
+  wide.stride = 320;
+  wide.window = 11;
+  wide.range = 128;
+  wide.prefilter = 1;
+  wide.prefilter_cap = 31;
+  wide.output_first_row = 5;
+  wide.output_rows = 2;
+  wide.result_words = result::kCompactWords;
+  wide.checks = bits::CHECKS_LEFT_RIGHT | bits::CHECKS_UNIQUENESS | (1 << bits::CHECKS_SUBPIXEL_SHIFT);
+  wide.lr_max_diff = 1;
+  wide.uniqueness_ratio = 819;
+  wide.left_base = 0;
+  wide.right_base = 10000;
+  wide.result_base = 20000;
+  return wide;
+}
 
 TEST_F(RtlCore, IdentityCapabilitiesAndLimitsAreTheInterfaces) {
   EXPECT_EQ(core_.busRead(reg::IDENTITY_MAGIC), kMagic);
@@ -232,23 +280,7 @@ TEST_F(ModernRtlCore, RandomBandsEqualTheDeviceModel) {
   expectRandomBands(20261223, 60);
   if (HasFailure()) return;
   std::mt19937 rng(60);
-  BandRegisters wide;  // a full row with every disparity
-  wide.width = 640;
-  wide.height = 12;
-  wide.stride = 320;
-  wide.window = 11;
-  wide.range = 128;
-  wide.prefilter = 1;
-  wide.prefilter_cap = 31;
-  wide.output_first_row = 5;
-  wide.output_rows = 2;
-  wide.result_words = result::kCompactWords;
-  wide.checks = bits::CHECKS_LEFT_RIGHT | bits::CHECKS_UNIQUENESS | (1 << bits::CHECKS_SUBPIXEL_SHIFT);
-  wide.lr_max_diff = 1;
-  wide.uniqueness_ratio = 819;
-  wide.left_base = 0;
-  wide.right_base = 10000;
-  wide.result_base = 20000;
+  BandRegisters wide = fullRowBand();
   fill(wide, &rng);
   expectSameRun(wide, 61, describe(wide));
   std::printf("timing model against the %d-lane RTL over 61 bands: worst %.2f %%\n", kLanes, 100 * worst_);
@@ -256,6 +288,22 @@ TEST_F(ModernRtlCore, RandomBandsEqualTheDeviceModel) {
 
 // The core's limits: 640-pixel rows, window 11 and 3, 128 disparities from -128 and up to 255,
 // a band exactly a window high, a row exactly a window wide.
+// The device's configuration without multipliers (MULTIPLIERS 0, an iCE40's: the band checks'
+// products by shift and add, the uniqueness product over three stages): the same words and
+// cycles as the device model, the largest uniqueness ratio included.
+TEST_F(NoMultiplierRtlCore, RandomBandsEqualTheDeviceModel) {
+  expectRandomBands(20261224, 60);
+  if (HasFailure()) return;
+  std::mt19937 rng(61);
+  BandRegisters wide = fullRowBand();
+  wide.prefilter = 0;  // grey levels as they are: the largest costs, the product's widest operands
+  for (const int ratio : {10 * result::kUniquenessOne, 3 * result::kUniquenessOne, 819}) {
+    wide.uniqueness_ratio = static_cast<uint16_t>(ratio);
+    fillShifted(wide, 37, &rng);
+    expectSameRun(wide, static_cast<uint16_t>(ratio), describe(wide));
+  }
+}
+
 TEST_F(RtlCore, TheHostReadsTheLastBandsResultsWhileTheNextRuns) { expectOverlap(); }
 TEST_F(ModernRtlCore, TheHostReadsTheLastBandsResultsWhileTheNextRuns) { expectOverlap(); }
 

@@ -2,6 +2,7 @@
 
 #include "Vstereo_sad_core.h"
 #include "Vstereo_sad_core_modern.h"
+#include "Vstereo_sad_core_no_multipliers.h"
 #include "device_memory.h"
 #include "verilated.h"
 
@@ -115,6 +116,7 @@ uint64_t BasicVerilatedSadCore<Top>::runWhileBusy(uint64_t max_cycles, HostReads
 
 template class BasicVerilatedSadCore<Vstereo_sad_core>;
 template class BasicVerilatedSadCore<Vstereo_sad_core_modern>;
+template class BasicVerilatedSadCore<Vstereo_sad_core_no_multipliers>;
 
 }  // namespace fpga
 }  // namespace embedded_stereo

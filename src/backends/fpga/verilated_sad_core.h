@@ -4,7 +4,9 @@
 // logic clock running meanwhile). The co-simulation tests drive it register by register; the
 // emulator's `verilator` core (sad_core.h) runs bands through it. Two configurations of the same
 // RTL (hw/registers.yaml's parts): the device's (VerilatedSadCore) and the modern part's with
-// more lanes (ModernVerilatedSadCore, for its co-simulation and frame rates).
+// more lanes (ModernVerilatedSadCore, for its co-simulation and frame rates); and the device's
+// for a part without multipliers (NoMultiplierVerilatedSadCore, MULTIPLIERS 0: the logic
+// hw/pnr.sh places and routes on an iCE40), for its co-simulation.
 #pragma once
 
 #include <cstdint>
@@ -15,6 +17,7 @@
 
 class Vstereo_sad_core;
 class Vstereo_sad_core_modern;
+class Vstereo_sad_core_no_multipliers;
 class VerilatedContext;
 
 namespace embedded_stereo {
@@ -58,6 +61,7 @@ class BasicVerilatedSadCore {
 
 using VerilatedSadCore = BasicVerilatedSadCore<Vstereo_sad_core>;
 using ModernVerilatedSadCore = BasicVerilatedSadCore<Vstereo_sad_core_modern>;
+using NoMultiplierVerilatedSadCore = BasicVerilatedSadCore<Vstereo_sad_core_no_multipliers>;
 
 }  // namespace fpga
 }  // namespace embedded_stereo
