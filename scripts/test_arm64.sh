@@ -41,13 +41,14 @@ TEST_TIMEOUT="${EMBEDDED_STEREO_ARM64_TEST_TIMEOUT:-600}"
 export ROS_HOME="${ROS_HOME:-$OUT/ros_home}"
 
 # Gtests that run on x86 only (scripts/test.sh), each with the reason: [name]="why". Only the
-# place and route: the whole suite takes 8 minutes under qemu here (qemu runs this code 5-20x
-# slower than the host), the *_quality_test ones on full-size real scenes included (50 s of it).
-# Were the time short, they would be the first to go (the unit tests run the same code on
-# aarch64), as they stay out of the sanitizer net (scripts/sanitize.sh). The tests that skip
-# themselves on aarch64 say why (kernel_isolation_test: an objdump check of the x86-64 AVX2 build).
+# synthesis and place and route, which run build-machine tools. The rest of the suite takes 8
+# minutes under qemu here (qemu runs this code 5-20x slower than the host), the *_quality_test
+# ones on full-size real scenes included (50 s of it). Were the time short, they would be the
+# first to go (the unit tests run the same code on aarch64), as they stay out of the sanitizer
+# net (scripts/sanitize.sh). The tests that skip themselves on aarch64 say why
+# (kernel_isolation_test: an objdump check of the x86-64 AVX2 build).
 declare -A X86_ONLY=(
-  [fpga_place_and_route_test]="hw/pnr.sh runs the build machine's yosys and nextpnr-ice40 for a minute: the same run as on x86"
+  [fpga_synthesis_test]="hw/synth.sh and hw/pnr.sh run the build machine's yosys and nextpnr-ice40 (two minutes): the same runs as on x86"
 )
 
 started=$(date +%s)
