@@ -45,8 +45,6 @@ add_custom_target(embedded_stereo_fpga_interface DEPENDS ${FPGA_INTERFACE_HEADER
 # stays clean under -Wall). The FPGA backend's `verilator` device and fpga_emulator --core
 # verilator run it; Verilator's own runtime is compiled into the backends library below.
 file(GLOB RTL_SOURCES ${PROJECT_SOURCE_DIR}/hw/rtl/*.v)
-set(VERILATED_DIR ${EMBEDDED_STEREO_GENERATED_DIR}/verilated)
-set(VERILATED_LIBRARY ${VERILATED_DIR}/Vstereo_sad_core__ALL.a)
 set(VERILATOR_ROOT /usr/share/verilator)
 # A cross build (scripts/test_arm64.sh) compiles the Verilated C++ with its own compiler and
 # sysroot: verilator (a build-machine program) only writes it.
@@ -57,47 +55,41 @@ if(CMAKE_CROSSCOMPILING)
     list(APPEND VERILATOR_CROSS_ARGS -CFLAGS "--sysroot=${CMAKE_SYSROOT}")
   endif()
 endif()
-add_custom_command(
-  OUTPUT ${VERILATED_LIBRARY} ${VERILATED_DIR}/Vstereo_sad_core.h
-  COMMAND ${CMAKE_COMMAND} -E remove_directory ${VERILATED_DIR}
-  COMMAND /usr/bin/verilator --cc --build -j 2 -O3 -Wall --top-module stereo_sad_core
-          --prefix Vstereo_sad_core --Mdir ${VERILATED_DIR} -I${PROJECT_SOURCE_DIR}/hw/rtl
-          -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator.log
-  DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG}
-  COMMENT "Verilating hw/rtl/stereo_sad_core.v")
+# verilate_core(PREFIX WHAT [-GPARAM=VALUE ...]): one configuration of the same RTL, Verilated
+# under class prefix PREFIX into its own folder and library; adds them to VERILATED_DIRS and
+# VERILATED_LIBRARIES.
+set(VERILATED_DIRS "")
+set(VERILATED_LIBRARIES "")
+function(verilate_core prefix what)
+  set(dir ${EMBEDDED_STEREO_GENERATED_DIR}/${prefix})
+  set(library ${dir}/${prefix}__ALL.a)
+  add_custom_command(
+    OUTPUT ${library} ${dir}/${prefix}.h
+    COMMAND ${CMAKE_COMMAND} -E remove_directory ${dir}
+    COMMAND /usr/bin/verilator --cc --build -j 2 -O3 -Wall --top-module stereo_sad_core ${ARGN}
+            --prefix ${prefix} --Mdir ${dir} -I${PROJECT_SOURCE_DIR}/hw/rtl
+            -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${dir}.log
+    DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG} ${PROJECT_SOURCE_DIR}/hw/registers.yaml
+    COMMENT "Verilating hw/rtl/stereo_sad_core.v: ${what}")
+  set(VERILATED_DIRS ${VERILATED_DIRS} ${dir} PARENT_SCOPE)
+  set(VERILATED_LIBRARIES ${VERILATED_LIBRARIES} ${library} PARENT_SCOPE)
+endfunction()
+# The device's configuration (hw/registers.yaml's limits and first part).
+verilate_core(Vstereo_sad_core "the device")
 # The modern part's configuration (hw/registers.yaml's second part: the same RTL with more
-# lanes), Verilated beside it under its own prefix, for its co-simulation and frame rates.
+# lanes), for its co-simulation and frame rates.
 execute_process(COMMAND /usr/bin/python3 -c
                 "import yaml; print(yaml.safe_load(open('${PROJECT_SOURCE_DIR}/hw/registers.yaml'))['parts'][1]['lanes'])"
                 OUTPUT_VARIABLE MODERN_PART_LANES OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _lanes_status)
 if(NOT _lanes_status EQUAL 0)
   message(FATAL_ERROR "cannot read the modern part's lanes from hw/registers.yaml")
 endif()
-set(VERILATED_MODERN_DIR ${EMBEDDED_STEREO_GENERATED_DIR}/verilated_modern)
-set(VERILATED_MODERN_LIBRARY ${VERILATED_MODERN_DIR}/Vstereo_sad_core_modern__ALL.a)
-add_custom_command(
-  OUTPUT ${VERILATED_MODERN_LIBRARY} ${VERILATED_MODERN_DIR}/Vstereo_sad_core_modern.h
-  COMMAND ${CMAKE_COMMAND} -E remove_directory ${VERILATED_MODERN_DIR}
-  COMMAND /usr/bin/verilator --cc --build -j 2 -O3 -Wall --top-module stereo_sad_core -GLANES=${MODERN_PART_LANES}
-          --prefix Vstereo_sad_core_modern --Mdir ${VERILATED_MODERN_DIR} -I${PROJECT_SOURCE_DIR}/hw/rtl
-          -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator_modern.log
-  DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG} ${PROJECT_SOURCE_DIR}/hw/registers.yaml
-  COMMENT "Verilating hw/rtl/stereo_sad_core.v with ${MODERN_PART_LANES} lanes (the modern part)")
+verilate_core(Vstereo_sad_core_modern "${MODERN_PART_LANES} lanes (the modern part)" -GLANES=${MODERN_PART_LANES})
 # The device's configuration for a part without multipliers (MULTIPLIERS 0: an iCE40; its
-# products by shift and add, the uniqueness product over three stages), Verilated beside it for
-# its co-simulation: the logic hw/pnr.sh places and routes is the logic these tests check.
-set(VERILATED_NO_MULTIPLIERS_DIR ${EMBEDDED_STEREO_GENERATED_DIR}/verilated_no_multipliers)
-set(VERILATED_NO_MULTIPLIERS_LIBRARY ${VERILATED_NO_MULTIPLIERS_DIR}/Vstereo_sad_core_no_multipliers__ALL.a)
-add_custom_command(
-  OUTPUT ${VERILATED_NO_MULTIPLIERS_LIBRARY} ${VERILATED_NO_MULTIPLIERS_DIR}/Vstereo_sad_core_no_multipliers.h
-  COMMAND ${CMAKE_COMMAND} -E remove_directory ${VERILATED_NO_MULTIPLIERS_DIR}
-  COMMAND /usr/bin/verilator --cc --build -j 2 -O3 -Wall --top-module stereo_sad_core -GMULTIPLIERS=0
-          --prefix Vstereo_sad_core_no_multipliers --Mdir ${VERILATED_NO_MULTIPLIERS_DIR} -I${PROJECT_SOURCE_DIR}/hw/rtl
-          -I${EMBEDDED_STEREO_GENERATED_DIR}/hw -CFLAGS "-fPIC -O2" ${VERILATOR_CROSS_ARGS} ${RTL_SOURCES} > ${EMBEDDED_STEREO_GENERATED_DIR}/verilator_no_multipliers.log
-  DEPENDS ${RTL_SOURCES} ${FPGA_INTERFACE_VERILOG}
-  COMMENT "Verilating hw/rtl/stereo_sad_core.v without multipliers (an iCE40's configuration)")
-add_custom_target(embedded_stereo_verilated DEPENDS ${VERILATED_LIBRARY} ${VERILATED_MODERN_LIBRARY}
-                  ${VERILATED_NO_MULTIPLIERS_LIBRARY})
+# products by shift and add, the uniqueness product over three stages), for its co-simulation:
+# the logic hw/pnr.sh places and routes is the logic these tests check.
+verilate_core(Vstereo_sad_core_no_multipliers "without multipliers (an iCE40's configuration)" -GMULTIPLIERS=0)
+add_custom_target(embedded_stereo_verilated DEPENDS ${VERILATED_LIBRARIES})
 add_dependencies(embedded_stereo_verilated embedded_stereo_fpga_interface)
 
 # Backends: the interface, the CPU backend and the FPGA backend with its driver, links and
@@ -110,10 +102,10 @@ set_source_files_properties(${VERILATOR_RUNTIME} PROPERTIES COMPILE_FLAGS "-w -f
 add_library(embedded_stereo_backends ${BACKEND_SOURCES} ${VERILATOR_RUNTIME})
 add_dependencies(embedded_stereo_backends embedded_stereo_fpga_interface embedded_stereo_verilated)
 target_include_directories(embedded_stereo_backends PUBLIC ${EMBEDDED_STEREO_GENERATED_DIR}/include)
-target_include_directories(embedded_stereo_backends PRIVATE ${VERILATED_DIR} ${VERILATED_MODERN_DIR} ${VERILATED_NO_MULTIPLIERS_DIR}
+target_include_directories(embedded_stereo_backends PRIVATE ${VERILATED_DIRS}
                            ${VERILATOR_ROOT}/include ${VERILATOR_ROOT}/include/vltstd)
 find_package(Threads REQUIRED)
-target_link_libraries(embedded_stereo_backends embedded_stereo_core rt ${VERILATED_LIBRARY} ${VERILATED_MODERN_LIBRARY} ${VERILATED_NO_MULTIPLIERS_LIBRARY}
+target_link_libraries(embedded_stereo_backends embedded_stereo_core rt ${VERILATED_LIBRARIES}
                       Threads::Threads)
 # Float results are the same bytes on every CPU (test/backends/cross_architecture_digest_test):
 # GCC fuses a * b + c into one FMA instruction (-ffp-contract=fast, one rounding instead of two)

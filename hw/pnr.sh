@@ -27,9 +27,8 @@ done
 /usr/bin/python3 "$HW/generate_interface.py" --spec "$HW/registers.yaml" --verilog "$out/fpga_interface.vh"
 # the device's lanes and largest window; the target is its logic clock (timing.logic_clock_hz)
 read -r lanes window target_mhz < <(/usr/bin/python3 -c "import sys, yaml; s = yaml.safe_load(open(sys.argv[1])); l = s['limits']; print(l['parallel_disparities'], l['max_window'], '%g' % (s['timing']['logic_clock_hz'] / 1e6))" "$HW/registers.yaml")
-datapath=(sad_lane selector_chain selector_stage right_view_tree compact_checks)
-sources=("$HW/pnr/datapath_timing.v")
-for m in "${datapath[@]}"; do sources+=("$HW/rtl/$m.v"); done
+# the harness and the core's modules (yosys keeps those under the harness's top)
+sources=("$HW/pnr/datapath_timing.v" "$HW"/rtl/*.v)
 if ! yosys -q -l "$out/yosys_ice40_datapath.log" \
      -p "read_verilog -I$out ${sources[*]}; chparam -set LANES $lanes -set MAX_WINDOW $window datapath_timing; synth_ice40 -top datapath_timing -json $out/datapath_ice40.json" \
      >/dev/null; then

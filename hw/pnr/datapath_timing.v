@@ -21,7 +21,6 @@ module datapath_timing #(
 );
   localparam integer FW = MAX_WINDOW * 8;
   localparam integer HISTORY_BITS = MAX_WINDOW < 8 ? 3 : 4;
-  localparam integer COST_BITS = $clog2(MAX_WINDOW * MAX_WINDOW * 255 + 1);
   // the inputs, in one shift register
   localparam integer LANE_IN = FW + 1 + LANES;                  // the right column, the lanes' searched
   localparam integer SHARED_IN = FW + 1 + 1 + 3 * CB + 4 + HISTORY_BITS + 1 + 7 + 96 + 11 + 1 + CB;
@@ -89,7 +88,7 @@ module datapath_timing #(
     .column(rx), .column_read(rx_read));
   wire        checked_valid, checks_busy;
   wire [15:0] word;
-  compact_checks #(.CB(CB), .COST_BITS(COST_BITS), .MULTIPLIER(0)) pixel_checks (
+  compact_checks #(.CB(CB), .MAX_WINDOW(MAX_WINDOW), .MULTIPLIER(0)) pixel_checks (
     .clk(clk), .clear(in[C0]), .enable(in[C0 + 1]), .valid(in[C0 + 2]), .state(in[C0 + 3 +: 80]),
     .has_best(in[C0 + 83]), .d(in[C0 + 84 +: CB]), .view1(in[C0 + 84 + CB +: 8]),
     .checks(in[C0 + 92 + CB +: 16]), .lr_max_diff(in[C0 + 108 + CB +: 16]),

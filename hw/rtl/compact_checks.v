@@ -13,7 +13,7 @@
 `default_nettype none
 module compact_checks #(
   parameter integer CB = 12,            // disparity arithmetic, signed
-  parameter integer COST_BITS = 16,     // a best cost (a SAD) fits: window^2 x 255 < 2^COST_BITS
+  parameter integer MAX_WINDOW = 11,    // the widest window: a best cost is at most its area x 255
   parameter integer MULTIPLIER = 1      // the part has multipliers
 ) (
   input  wire                 clk,
@@ -37,6 +37,7 @@ module compact_checks #(
 `include "fpga_interface.vh"
 /* verilator lint_on UNUSEDPARAM */
   localparam [15:0] NONE = ES_NO_COST;
+  localparam integer COST_BITS = $clog2(MAX_WINDOW * MAX_WINDOW * 255 + 1);   // a SAD fits
   localparam integer PRODUCT_BITS = COST_BITS + 16;
   wire [7:0]  best1 = state[7:0], second1 = state[15:8];
   wire [15:0] cost = state[31:16];
@@ -72,12 +73,6 @@ module compact_checks #(
   reg  [18:0] k3_d2, k4_d2, k5_d2;           // 2 den
   reg  [3:0]  k4_q, k5_q;
   reg         k5_unique_fail;
-  // MULTIPLIER 0: the operands and the product so far (best x factor's low bits) along
-  /* verilator lint_off UNUSEDSIGNAL */
-  reg         k3_unique_on, k4_unique_on;
-  reg  [COST_BITS-1:0] k3_best, k4_best, k3_second, k4_second;
-  reg  [PRODUCT_BITS-1:0] k3_product, k4_product;
-  /* verilator lint_on UNUSEDSIGNAL */
   // the uniqueness test's answer at stage 5
   generate
     if (MULTIPLIER != 0) begin : one_product
@@ -88,9 +83,19 @@ module compact_checks #(
         k5_unique_fail <= k4_unique_fail;
       end
     end else begin : three_partial_products
+      // the operands and the product so far (best x the factor's low bits) along the stages
+      reg                    k3_unique_on, k4_unique_on;
+      reg  [COST_BITS-1:0]    k3_best, k4_best, k3_second, k4_second;
+      reg  [PRODUCT_BITS-1:0] k3_product, k4_product;
       wire [PRODUCT_BITS-1:0] k4_scaled = k4_product + partial(k4_best, {2'd0, factor[15:12]}, 12);
       always @(posedge clk) if (!clear && enable) begin
+        k3_unique_on <= unique_on;
+        k3_best <= best;
+        k3_second <= second_cost[COST_BITS-1:0];
         k3_product <= partial(best, factor[5:0], 0);
+        k4_unique_on <= k3_unique_on;
+        k4_best <= k3_best;
+        k4_second <= k3_second;
         k4_product <= k3_product + partial(k3_best, factor[11:6], 6);
         k5_unique_fail <= k4_unique_on && {4'd0, k4_second, 12'd0} < k4_scaled;
       end
@@ -112,9 +117,6 @@ module compact_checks #(
       k3_base <= {d[11:0], 4'd0};  // d x 16
       k3_n <= {2'd0, step, 5'd0} + {5'd0, den};
       k3_d2 <= {den, 1'b0};
-      k3_unique_on <= unique_on;
-      k3_best <= best;
-      k3_second <= second_cost[COST_BITS-1:0];
       // stage 3: 8 (saturated) or 4
       k4_valid <= k3_valid;
       k4_ok <= k3_ok; k4_refine <= k3_refine; k4_negative <= k3_negative; k4_base <= k3_base;
@@ -126,9 +128,6 @@ module compact_checks #(
       end else begin
         k4_q <= 4'd0; k4_n <= k3_n;
       end
-      k4_unique_on <= k3_unique_on;
-      k4_best <= k3_best;
-      k4_second <= k3_second;
       // stage 4: 2, and the uniqueness test
       valid_out <= k4_valid;
       k5_ok <= k4_ok; k5_refine <= k4_refine; k5_negative <= k4_negative; k5_base <= k4_base;

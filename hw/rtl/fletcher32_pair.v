@@ -15,15 +15,9 @@ module fletcher32_pair (
 );
   reg [15:0] sum1 [0:1];
   reg [15:0] sum2 [0:1];
-  function [15:0] add65535(input [15:0] a, input [15:0] b);
-    reg [16:0] s;
-    begin
-      s = {1'b0, a} + {1'b0, b};
-      add65535 = s[15:0] + {15'd0, s[16]};
-    end
-  endfunction
-  wire [15:0] next1 = add65535(sum1[second], word);
-  wire [15:0] next2 = add65535(sum2[second], next1);
+  wire [15:0] next1, next2;
+  add65535 word_in (.a(sum1[second]), .b(word), .sum(next1));
+  add65535 sum1_in (.a(sum2[second]), .b(next1), .sum(next2));
   always @(posedge clk) begin
     if (clear) begin
       sum1[0] <= 16'd0; sum1[1] <= 16'd0;

@@ -1,7 +1,7 @@
 // Fletcher-32 of the result words in address order, one or two words a cycle (the writer's
 // port): sum1 += w, sum2 += sum1 modulo 65535, as src/backends/fpga/fletcher32.h. The sums are
-// kept in ones' complement (an add with end-around carry is an add modulo 65535 that may leave
-// 0xFFFF for 0); `value` shows them as the model does, 0 .. 65534.
+// kept in ones' complement (add65535: an add with end-around carry is an add modulo 65535 that
+// may leave 0xFFFF for 0); `value` shows them as the model does, 0 .. 65534.
 `default_nettype none
 module fletcher32_unit (
   input  wire        clk,
@@ -13,17 +13,11 @@ module fletcher32_unit (
   output wire [31:0] value
 );
   reg [15:0] sum1, sum2;
-  function [15:0] add65535(input [15:0] a, input [15:0] b);
-    reg [16:0] s;
-    begin
-      s = {1'b0, a} + {1'b0, b};
-      add65535 = s[15:0] + {15'd0, s[16]};
-    end
-  endfunction
-  wire [15:0] a = add65535(sum1, word0);
-  wire [15:0] b = add65535(a, word1);
-  wire [15:0] s2a = add65535(sum2, a);
-  wire [15:0] s2b = add65535(s2a, b);
+  wire [15:0] a, b, s2a, s2b;
+  add65535 first_word (.a(sum1), .b(word0), .sum(a));
+  add65535 second_word (.a(a), .b(word1), .sum(b));
+  add65535 first_sum2 (.a(sum2), .b(a), .sum(s2a));
+  add65535 second_sum2 (.a(s2a), .b(b), .sum(s2b));
   always @(posedge clk) begin
     if (clear) begin
       sum1 <= 16'd0;

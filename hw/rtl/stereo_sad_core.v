@@ -132,7 +132,10 @@ module stereo_sad_core (
   localparam [2:0] S_IDLE = 3'd0, S_CHECK = 3'd1, S_SWEEP = 3'd2, S_PASS = 3'd3, S_WRITE = 3'd4,
                    S_FLUSH = 3'd5;
   reg [2:0]  phase;
-  reg [4:0]  check_wait;       // the band check's code is ready at 18
+  reg [4:0]  check_wait;       // cycles into the checks
+  // band_check's code and the first source offset (run_product) are ready 18 cycles after
+  // check_start: the operands' load, 16 product cycles, the code's register
+  localparam [4:0] CHECKED = 5'd18;
   reg [15:0] sweep_index;      // sweeps done this run
   reg [15:0] row_index;        // result row
   reg [5:0]  pass_index;
@@ -465,10 +468,9 @@ module stereo_sad_core (
   wire [23:0] k2_view = k2_xr_odd ? right_q_odd : right_q_even;   // {cost (unused here), index1}
   /* verilator lint_on UNUSEDSIGNAL */
   // k2 .. k5: the checks of CHECKS and the subpixel quotient (compact_checks.v)
-  localparam integer COST_BITS = $clog2(MAX_WINDOW * MAX_WINDOW * 255 + 1);
   wire        checked_valid, checks_busy;
   wire [15:0] checked_word;
-  compact_checks #(.CB(CB), .COST_BITS(COST_BITS), .MULTIPLIER(MULTIPLIERS)) pixel_checks (
+  compact_checks #(.CB(CB), .MAX_WINDOW(MAX_WINDOW), .MULTIPLIER(MULTIPLIERS)) pixel_checks (
     .clk(clk), .clear(phase_start && !do_reset && !do_start), .enable(writer_enable && compact),
     .valid(k2_valid), .state(k2_state[79:0]), .has_best(k2_has_best), .d(k2_d), .view1(k2_view[7:0]),
     .checks(w_checks), .lr_max_diff(w_lr_max_diff), .uniqueness_ratio(w_uniqueness_ratio),
@@ -536,8 +538,10 @@ module stereo_sad_core (
 
   // ---------------------------------------------------------------- sequencing
   // Sweep s reads source row clamp(first_row - radius - 1 + s, 0, height - 1) at offset row x
-  // stride: the first offset is a product during the checks (run_product); each sweep adds a stride
-  // while its row lies inside the image (the first row's u0 is at least -1: first_row >= radius).
+  // stride: the first offset is a product during the checks (run_product); each sweep adds a
+  // stride while its row lies inside the image. The first row is at least -1 (first_row >=
+  // radius) and below height - 1 (the band ends a radius above the bottom), so only its lower
+  // clamp is needed.
   assign check_start = phase == S_CHECK && check_wait == 5'd0;
   wire signed [17:0] first_source = $signed({2'b00, w_first_row}) - $signed({15'd0, radius}) - 18'sd1;
   wire [15:0] first_source_row = first_source < 0 ? 16'd0 : first_source[15:0];
@@ -637,7 +641,7 @@ module stereo_sad_core (
         case (phase)
           S_CHECK: begin
             check_wait <= check_wait + 5'd1;
-            if (check_wait == 5'd18) begin
+            if (check_wait == CHECKED) begin
               if (check_code != ES_ERROR_NONE) begin
                 phase <= S_IDLE;
                 st_busy <= 1'b0; st_error <= 1'b1; st_code <= check_code;

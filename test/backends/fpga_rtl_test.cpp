@@ -23,6 +23,7 @@
 #include "fpga_evidence_checks.h"
 #include "../../src/backends/fpga/device_emulator.h"
 #include "../../src/backends/fpga/fpga_driver.h"
+#include "../../src/backends/fpga/pixel_words.h"
 #include "../../src/backends/fpga/sad_core_model.h"
 #include "../../src/backends/fpga/timing_model.h"
 #include "../../src/backends/fpga/verilated_sad_core.h"
@@ -55,6 +56,11 @@ class RtlCoreOf : public ::testing::Test {
       rtl_sram_[b.left_base + i] = model_sram_[b.left_base + i] = l;
       rtl_sram_[b.right_base + i] = model_sram_[b.right_base + i] = r;
     }
+    markResults(b);
+  }
+
+  // The result region and 16 words past it in both memories, marked (to see what is written).
+  void markResults(const BandRegisters& b) {
     for (uint32_t i = 0; i < b.resultWords() + 16; ++i) rtl_sram_[b.result_base + i] = model_sram_[b.result_base + i] = 0x5A5A;
   }
 
@@ -63,23 +69,21 @@ class RtlCoreOf : public ::testing::Test {
   // second-best costs from near the best's to many times it (the uniqueness test's whole range).
   void fillShifted(const BandRegisters& b, int d, std::mt19937* rng) {
     const int W = b.width;
-    std::vector<int> left(W);
+    std::vector<uint8_t> left(W), right(W);
     for (int y = 0; y < b.height; ++y) {
-      for (int x = 0; x < W; ++x) left[x] = static_cast<int>((*rng)() % 256);
+      for (int x = 0; x < W; ++x) left[x] = static_cast<uint8_t>((*rng)() % 256);
       const int noise = 1 << (2 * ((*rng)() % 4));
       for (int x = 0; x < W; ++x) {
-        const int r = std::clamp(left[std::min(x + d, W - 1)] + static_cast<int>((*rng)() % noise) - noise / 2, 0, 255);
-        const uint32_t word = static_cast<uint32_t>(y) * b.stride + static_cast<uint32_t>(x / 2);
-        const int shift = (x % 2) * 8;
-        for (auto* sram : {&rtl_sram_, &model_sram_}) {
-          uint16_t& l = (*sram)[b.left_base + word];
-          uint16_t& rw = (*sram)[b.right_base + word];
-          l = static_cast<uint16_t>((l & ~(0xFF << shift)) | (left[x] << shift));
-          rw = static_cast<uint16_t>((rw & ~(0xFF << shift)) | (r << shift));
-        }
+        const int r = left[std::min(x + d, W - 1)] + static_cast<int>((*rng)() % noise) - noise / 2;
+        right[x] = static_cast<uint8_t>(std::clamp(r, 0, 255));
+      }
+      const uint32_t row = static_cast<uint32_t>(y) * b.stride;
+      for (auto* sram : {&rtl_sram_, &model_sram_}) {
+        packRow(left.data(), W, sram->data() + b.left_base + row);
+        packRow(right.data(), W, sram->data() + b.right_base + row);
       }
     }
-    for (uint32_t i = 0; i < b.resultWords() + 16; ++i) rtl_sram_[b.result_base + i] = model_sram_[b.result_base + i] = 0x5A5A;
+    markResults(b);
   }
 
   // Runs `b` on both and compares results (and the words after them), checksum and cycles.
