@@ -6,7 +6,7 @@
 // Two register stages: the column sum and candidate, then the window sum as `cost`.
 `default_nettype none
 module sad_lane #(
-  parameter integer MAX_WINDOW = 11,    // filtered rows of a line-buffer column (at most 16)
+  parameter integer MAX_WINDOW = 11,    // filtered rows of a line-buffer column (at most 15)
   parameter integer LANE = 0,           // this lane's offset i from the pass's first index k0
   parameter integer HISTORY_BITS = 4,   // 2^HISTORY_BITS > MAX_WINDOW
   parameter integer CB = 12             // column arithmetic, signed
@@ -28,10 +28,15 @@ module sad_lane #(
 );
   localparam [15:0] NONE = 16'hFFFF;
   localparam integer HISTORY = 1 << HISTORY_BITS;
-  // |a - b| = (a - b) ^ s + s with s the sign: the xors go into the adder tree, the signs are
-  // counted beside it (one carry chain a row instead of two).
+  // |a - b| = (a - b) ^ s + s with s the sign: the xors go into the adder tree, the signs into
+  // its adders' carry inputs, one an adder: rows 0, 2, .. 14 into level 1, rows 1, 5, 9, 13 into
+  // level 2, rows 3 and 11 into level 3, row 7 into the last (row 15 is never used: windows
+  // are odd, at most 15). One carry chain a row, and no count of the signs after the tree: that
+  // count was the lane's critical path on the iCE40 (hw/pnr.sh).
   wire [7:0]  diff [0:15];
-  wire [15:0] negative;
+  /* verilator lint_off UNUSEDSIGNAL */
+  wire [15:0] negative;               // bit 15: row 15, never used
+  /* verilator lint_on UNUSEDSIGNAL */
   genvar t;
   generate
     for (t = 0; t < 16; t = t + 1) begin : rows
@@ -50,24 +55,16 @@ module sad_lane #(
   wire [10:0] sum8 [0:1];
   generate
     for (t = 0; t < 8; t = t + 1) begin : level1
-      assign sum2[t] = {1'b0, diff[2 * t]} + {1'b0, diff[2 * t + 1]};
+      assign sum2[t] = {1'b0, diff[2 * t]} + {1'b0, diff[2 * t + 1]} + {8'd0, negative[2 * t]};
     end
     for (t = 0; t < 4; t = t + 1) begin : level2
-      assign sum4[t] = {1'b0, sum2[2 * t]} + {1'b0, sum2[2 * t + 1]};
+      assign sum4[t] = {1'b0, sum2[2 * t]} + {1'b0, sum2[2 * t + 1]} + {9'd0, negative[4 * t + 1]};
     end
     for (t = 0; t < 2; t = t + 1) begin : level3
-      assign sum8[t] = {1'b0, sum4[2 * t]} + {1'b0, sum4[2 * t + 1]};
+      assign sum8[t] = {1'b0, sum4[2 * t]} + {1'b0, sum4[2 * t + 1]} + {10'd0, negative[8 * t + 3]};
     end
   endgenerate
-  function [4:0] ones16(input [15:0] v);
-    integer k;
-    begin
-      ones16 = 5'd0;
-      for (k = 0; k < 16; k = k + 1) ones16 = ones16 + {4'd0, v[k]};
-    end
-  endfunction
-  wire [4:0]  signs = ones16(negative);
-  wire [11:0] column_sum = (left_in && right_valid) ? {1'b0, sum8[0]} + {1'b0, sum8[1]} + {7'd0, signs} : 12'd0;
+  wire [11:0] column_sum = (left_in && right_valid) ? {1'b0, sum8[0]} + {1'b0, sum8[1]} + {11'd0, negative[7]} : 12'd0;
   // the right column x - dmin - k0 - LANE must lie in [r, W-1-r]: against the lane's offset
   /* verilator lint_off WIDTH */
   localparam signed [CB-1:0] OFFSET = LANE;
